@@ -1,0 +1,48 @@
+cmake_minimum_required(VERSION 3.25)
+project(sph VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: an SPH run in Debug is 20x slower and nobody wants that by accident.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(SPH_NATIVE "Compile for the build machine's CPU (-march=native)" ON)
+option(SPH_BUILD_TESTS "Build the test suite" ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(OpenMP REQUIRED)
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+if(SPH_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
+# Provenance written into every run summary.
+execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE SPH_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT SPH_GIT_COMMIT)
+  set(SPH_GIT_COMMIT "unknown")
+endif()
+string(TOUPPER "${CMAKE_BUILD_TYPE}" _bt)
+set(SPH_CXX_FLAGS "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_bt}}")
+if(SPH_NATIVE)
+  string(APPEND SPH_CXX_FLAGS " -march=native")
+endif()
+
+add_subdirectory(core)
+add_subdirectory(plugins)
+add_subdirectory(apps/sph)
+
+if(SPH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,101 @@
+// The `sph` command: run, check and list plugins.
+#include <omp.h>
+
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include "core/config/errors.hpp"
+#include "core/registry/registry.hpp"
+#include "core/scene/scene.hpp"
+#include "core/sim/simulation.hpp"
+
+namespace {
+
+void print_plugins(const sph::Registry& reg, const std::string& only) {
+  for (const auto& slot : reg.slots()) {
+    if (!only.empty() && slot != only) continue;
+    fmt::print("{}: {}\n", slot, reg.slot_doc(slot));
+    for (const auto& name : reg.names(slot)) {
+      const sph::PluginEntry& e = reg.get(slot, name);
+      std::vector<std::string> dims;
+      for (int d : e.dimensions) dims.push_back(std::to_string(d) + "D");
+      fmt::print("  {:<22} {} [{}]\n", name, e.summary, fmt::join(dims, " "));
+      if (!e.reference.empty()) fmt::print("  {:<22} ref: {}\n", "", e.reference);
+      for (const auto& p : e.params) {
+        fmt::print("  {:<22}   {} ({}{}{}{}): {}\n", "", p.key, p.kind_name(),
+                   p.fallback ? ", default " + *p.fallback : (p.required ? ", required" : ""),
+                   p.range_text().empty() ? "" : ", range " + p.range_text(), p.unit.empty() ? "" : ", " + p.unit,
+                   p.doc);
+      }
+    }
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"sph: weakly-compressible SPH for free-surface flows (dam breaks)"};
+  app.require_subcommand(1);
+
+  std::string scene_file, out_dir, slot;
+  std::vector<std::string> sets;
+  bool quiet = false;
+
+  auto* run = app.add_subcommand("run", "run a scene and write its results");
+  run->add_option("scene", scene_file, "scene YAML file")->required();
+  run->add_option("-o,--output", out_dir, "results folder (default: the scene's output.directory)");
+  run->add_option("--set", sets, "override a scene key, e.g. --set physics.viscosity.alpha=0.1")->take_all();
+  run->add_flag("-q,--quiet", quiet, "no progress line");
+
+  auto* check = app.add_subcommand("check", "validate a scene and print it resolved; run nothing");
+  check->add_option("scene", scene_file, "scene YAML file")->required();
+  check->add_option("--set", sets, "override a scene key")->take_all();
+
+  auto* plugins = app.add_subcommand("plugins", "list every plugin with its parameters");
+  plugins->add_option("slot", slot, "only this slot");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : sph::kExitUsage;
+  }
+
+  try {
+    if (*plugins) {
+      const auto& reg = sph::builtin_registry();
+      if (!slot.empty() && !reg.has_slot(slot)) {
+        fmt::print(stderr, "unknown slot '{}'; slots: {}\n", slot, fmt::join(reg.slots(), ", "));
+        return sph::kExitUsage;
+      }
+      print_plugins(reg, slot);
+      return 0;
+    }
+    const sph::Scene scene = sph::load_scene(scene_file, sets);
+    if (*check) {
+      fmt::print("# {} is valid. Resolved scene (defaults filled in):\n{}", scene_file, scene.resolved_text());
+      return 0;
+    }
+    sph::RunOptions opt;
+    opt.output_dir = out_dir;
+    opt.progress = !quiet;
+    const int code = sph::run_scene(scene, opt);
+    const std::string dir = out_dir.empty() ? scene.output_directory : out_dir;
+    if (code == sph::kExitOk || code == sph::kExitRuntimeFailure) {
+      fmt::print("\nResults in {}/\n  summary.json        run summary (status, steps, particle-steps/s, provenance)\n"
+                 "  series.csv          time series: energies, front, mean pressures, particles out\n"
+                 "  particles.pvd       open in ParaView (File > Open), frames in frames/*.vtu\n"
+                 "  scene.resolved.yaml the scene with every default filled in\n  run.log             the log\n",
+                 dir);
+    }
+    return code;
+  } catch (const sph::SceneError& e) {
+    fmt::print(stderr, "error: the scene cannot be run:\n{}\n", e.what());
+    return sph::kExitSceneError;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return sph::kExitRuntimeFailure;
+  }
+}

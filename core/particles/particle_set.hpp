@@ -1,0 +1,98 @@
+#pragma once
+// Structure-of-arrays particle storage: one flat array per field, so a pair loop
+// streams only what it reads, and a halo exchange or a device copy can move fields
+// as plain buffers. Fluid and walls are separate ParticleSets (a boundary model acts
+// on the (fluid, walls) pair instead of branching inside every force).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace sph {
+
+template <int D>
+using Vec = Eigen::Matrix<double, D, 1>;
+
+template <int D>
+using VecArray = std::vector<Vec<D>>;
+
+template <int D>
+struct ParticleSet {
+  // State (SI units).
+  VecArray<D> r;             // position, m
+  VecArray<D> v;             // velocity, m/s
+  std::vector<double> rho;   // density, kg/m^3
+  std::vector<double> p;     // pressure, Pa (from the equation of state)
+  std::vector<double> c;     // sound speed, m/s (from the equation of state)
+  std::vector<double> m;     // mass, kg
+  std::vector<std::uint32_t> id;  // stable particle id (survives reordering)
+
+  // Time derivatives, written by the right-hand side.
+  VecArray<D> dvdt;            // acceleration, m/s^2
+  VecArray<D> drdt;            // transport velocity (v + XSPH), m/s
+  std::vector<double> drhodt;  // density rate, kg/m^3/s
+
+  // Extra per-particle scalars a plugin asks for at setup (a scene pays only for the
+  // plugins it uses). Reordering permutes them with the rest.
+  std::vector<std::string> extra_names;
+  std::vector<std::vector<double>> extra;
+
+  std::size_t size() const { return r.size(); }
+
+  void resize(std::size_t n) {
+    r.resize(n, Vec<D>::Zero());
+    v.resize(n, Vec<D>::Zero());
+    rho.resize(n, 0.0);
+    p.resize(n, 0.0);
+    c.resize(n, 0.0);
+    m.resize(n, 0.0);
+    id.resize(n, 0);
+    dvdt.resize(n, Vec<D>::Zero());
+    drdt.resize(n, Vec<D>::Zero());
+    drhodt.resize(n, 0.0);
+    for (auto& e : extra) e.resize(n, 0.0);
+  }
+
+  // Index of a plugin's extra scalar field, created (zeroed) on first request.
+  std::size_t add_scalar(const std::string& name) {
+    for (std::size_t i = 0; i < extra_names.size(); ++i)
+      if (extra_names[i] == name) return i;
+    extra_names.push_back(name);
+    extra.emplace_back(size(), 0.0);
+    return extra.size() - 1;
+  }
+
+  // new[i] = old[order[i]] for every field; `order` may be shorter than size(): the
+  // particles it leaves out are dropped.
+  void gather(const std::vector<std::uint32_t>& order) {
+    gather_field(r, order);
+    gather_field(v, order);
+    gather_field(rho, order);
+    gather_field(p, order);
+    gather_field(c, order);
+    gather_field(m, order);
+    gather_field(id, order);
+    gather_field(dvdt, order);
+    gather_field(drdt, order);
+    gather_field(drhodt, order);
+    for (auto& e : extra) gather_field(e, order);
+  }
+
+  // Bytes held per particle (capacity, all fields): written in docs/performance.md.
+  std::size_t bytes_per_particle() const {
+    const std::size_t vec = 4 * sizeof(Vec<D>);
+    const std::size_t scal = 6 * sizeof(double) + sizeof(std::uint32_t) + extra.size() * sizeof(double);
+    return vec + scal;
+  }
+
+private:
+  template <class T>
+  static void gather_field(std::vector<T>& f, const std::vector<std::uint32_t>& order) {
+    std::vector<T> tmp(order.size());
+    for (std::size_t i = 0; i < order.size(); ++i) tmp[i] = f[order[i]];
+    f.swap(tmp);
+  }
+};
+
+}  // namespace sph

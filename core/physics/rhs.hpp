@@ -1,0 +1,134 @@
+#pragma once
+// The right-hand side of WCSPH, in its fixed order (ARCHITECTURE.md):
+//   1. neighbours: the cell grid is sorted once per step by the time loop, before the
+//      integrator, and reused by every evaluation within the step;
+//   2. equation of state: done by Stepper::derive after every update;
+//   3. boundary preparation: dynamic boundary particles need none (they carry their
+//      own density, evolved by continuity in pass 5);
+//   4. fluid pass, for every fluid particle a (gathering over fluid and wall b):
+//        density rate  drho_a/dt = sum_b m_b v_ab . grad_a W_ab            (4.4)
+//        momentum      dv_a/dt   = -sum_b m_b (P_a/rho_a^2 + P_b/rho_b^2 + Pi_ab) grad_a W_ab + g   (4.1, 5.1)
+//        XSPH          dr_a/dt   = v_a + eps sum_b (m_b / rho_ab) v_ba W_ab (fluid b)   (5.19)
+//   5. wall pass (walls that evolve density): drho_a/dt = sum_b m_b v_ab . grad_a W_ab over fluid b.
+// Every loop is a gather (a writes only to a), so results do not depend on the thread
+// count. The kernel and viscosity are template parameters: one std::visit per pass.
+#include <algorithm>
+#include <cmath>
+
+#include "core/physics/slots.hpp"
+#include "core/sim/state.hpp"
+#include "plugins/kernels/kernel.hpp"
+#include "plugins/viscosity/viscosity.hpp"
+
+namespace sph {
+
+namespace detail {
+
+template <int D, class K, class V, bool kXsph>
+void fluid_pass(State<D>& s, const K& k, const V& visc, double eps) {
+  ParticleSet<D>& f = s.fluid;
+  const ParticleSet<D>& w = s.walls;
+  const double support2 = k.support2;
+  const double h = k.h, eta2 = 0.01 * h * h;
+  const Vec<D> g = s.gravity;
+  const auto n = static_cast<long>(f.size());
+  const Vec<D>* fr = f.r.data();
+  const Vec<D>* fv = f.v.data();
+  const double* frho = f.rho.data();
+  const double* fp = f.p.data();
+  const double* fc = f.c.data();
+  const double* fm = f.m.data();
+  const Vec<D>* wr = w.r.data();
+  const Vec<D>* wv = w.v.data();
+  const double* wrho = w.rho.data();
+  const double* wp = w.p.data();
+  const double* wc = w.c.data();
+  const double* wm = w.m.data();
+  double max_mu = 0, max_acc2 = 0;
+
+#pragma omp parallel for schedule(static) reduction(max : max_mu, max_acc2)
+  for (long i = 0; i < n; ++i) {
+    const Vec<D> ri = fr[i], vi = fv[i];
+    const double rhoi = frho[i], ci = fc[i];
+    const double pi_term = fp[i] / (rhoi * rhoi);
+    double drho = 0, mu_i = 0;
+    Vec<D> acc = Vec<D>::Zero(), xs = Vec<D>::Zero();
+
+    // One neighbour b of set (R, V, RHO, P, C, M); kXs: apply XSPH (fluid neighbours only).
+    auto pair = [&]<bool kXs>(const Vec<D>& rb, const Vec<D>& vb, double rhob, double pb, double cb, double mb) {
+      const Vec<D> dr = ri - rb;
+      const double r2 = dr.squaredNorm();
+      if (r2 >= support2 || r2 == 0.0) return;
+      const double r = std::sqrt(r2);
+      const double F = k.grad_factor(r);
+      const Vec<D> dv = vi - vb;
+      const double vr = dv.dot(dr);
+      drho += mb * vr * F;
+      const double pib = visc.pi(vr, r2, 0.5 * (ci + cb), 0.5 * (rhoi + rhob));
+      acc -= (mb * (pi_term + pb / (rhob * rhob) + pib) * F) * dr;
+      mu_i = std::max(mu_i, std::abs(h * vr / (r2 + eta2)));
+      if constexpr (kXs) xs -= (mb * k.w(r) / (0.5 * (rhoi + rhob))) * dv;
+    };
+
+    const auto fr_ranges = s.grid.ranges(ri, s.fluid_cells);
+    for (const auto& rg : fr_ranges)
+      for (std::uint32_t j = rg.begin; j < rg.end; ++j)
+        pair.template operator()<kXsph>(fr[j], fv[j], frho[j], fp[j], fc[j], fm[j]);
+    const auto wr_ranges = s.grid.ranges(ri, s.wall_cells);
+    for (const auto& rg : wr_ranges)
+      for (std::uint32_t j = rg.begin; j < rg.end; ++j)
+        pair.template operator()<false>(wr[j], wv[j], wrho[j], wp[j], wc[j], wm[j]);
+
+    acc += g;
+    f.drhodt[i] = drho;
+    f.dvdt[i] = acc;
+    if constexpr (kXsph) f.drdt[i] = vi + eps * xs;
+    else f.drdt[i] = vi;
+    max_mu = std::max(max_mu, mu_i);
+    max_acc2 = std::max(max_acc2, acc.squaredNorm());
+  }
+  s.max_mu = max_mu;
+  s.max_accel = std::sqrt(max_acc2);
+}
+
+template <int D, class K>
+void wall_pass(State<D>& s, const K& k) {
+  ParticleSet<D>& w = s.walls;
+  const ParticleSet<D>& f = s.fluid;
+  const double support2 = k.support2;
+  const auto binned = static_cast<long>(s.wall_cells.binned);
+  const auto total = static_cast<long>(w.size());
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < binned; ++i) {
+    const Vec<D> ri = w.r[i], vi = w.v[i];
+    double drho = 0;
+    for (const auto& rg : s.grid.ranges(ri, s.fluid_cells))
+      for (std::uint32_t j = rg.begin; j < rg.end; ++j) {
+        const Vec<D> dr = ri - f.r[j];
+        const double r2 = dr.squaredNorm();
+        if (r2 >= support2) continue;
+        drho += f.m[j] * (vi - f.v[j]).dot(dr) * k.grad_factor(std::sqrt(r2));
+      }
+    w.drhodt[i] = drho;
+  }
+  // Walls outside the grid have no fluid within reach.
+  for (long i = binned; i < total; ++i) w.drhodt[i] = 0.0;
+}
+
+}  // namespace detail
+
+// Evaluates the right-hand side into s.fluid.{dvdt, drdt, drhodt} and s.walls.drhodt.
+template <int D>
+void compute_rhs(State<D>& s, const Kernel<D>& kernel, const Viscosity& viscosity, const XsphSettings& xsph,
+                 bool walls_evolve_density) {
+  std::visit(
+      [&](const auto& k, const auto& visc) {
+        if (xsph.eps != 0.0) detail::fluid_pass<D, std::decay_t<decltype(k)>, std::decay_t<decltype(visc)>, true>(s, k, visc, xsph.eps);
+        else detail::fluid_pass<D, std::decay_t<decltype(k)>, std::decay_t<decltype(visc)>, false>(s, k, visc, 0.0);
+        if (walls_evolve_density) detail::wall_pass<D>(s, k);
+        else std::fill(s.walls.drhodt.begin(), s.walls.drhodt.end(), 0.0);
+      },
+      kernel, viscosity);
+}
+
+}  // namespace sph

@@ -1,0 +1,84 @@
+#pragma once
+// Interfaces of the slots whose plugins act on whole particle sets. Each call is one
+// virtual dispatch per loop over the particles, never per particle or per pair. The
+// per-pair slots (kernel, viscosity) are closed variants visited once per pair loop:
+// plugins/kernels/kernel.hpp and plugins/viscosity/viscosity.hpp.
+#include <string>
+#include <vector>
+
+#include "core/sim/state.hpp"
+#include "plugins/kernels/kernel.hpp"
+
+namespace sph {
+
+// Pressure and sound speed from density.
+class EquationOfState {
+public:
+  virtual ~EquationOfState() = default;
+  // p[i], c[i] from rho[i] for every i.
+  virtual void apply(const std::vector<double>& rho, std::vector<double>& p, std::vector<double>& c) const = 0;
+  virtual double pressure(double rho) const = 0;
+  // Inverse of pressure(): the density that gives pressure p (hydrostatic start).
+  virtual double density(double p) const = 0;
+};
+
+// A correction of the fluid density applied every `every()` steps after the step.
+template <int D>
+class DensityFilter {
+public:
+  virtual ~DensityFilter() = default;
+  virtual long every() const = 0;  // 0: never
+  virtual void apply(State<D>& s, const Kernel<D>& kernel) = 0;
+  virtual std::string report() const { return ""; }  // summary line for the run log
+};
+
+// Wall treatment. The dynamic boundary (DBC) makes walls take part in the pair loops as
+// particles; `after_update` applies its constraints after every integrator update.
+template <int D>
+class BoundaryModel {
+public:
+  virtual ~BoundaryModel() = default;
+  // Whether wall densities evolve in the step now being taken (s.step is the count of
+  // completed steps); when false the wall density rate is zero for the whole step.
+  virtual bool walls_evolve_density(const State<D>& s) const = 0;
+  virtual void after_update(State<D>& s) const = 0;
+};
+
+// What an integrator may ask of the simulation.
+template <int D>
+class Stepper {
+public:
+  virtual ~Stepper() = default;
+  virtual void rhs(State<D>& s) = 0;     // fills dvdt, drdt, drhodt for fluid and walls
+  virtual void derive(State<D>& s) = 0;  // pressure and sound speed from density, wall constraints
+};
+
+template <int D>
+class Integrator {
+public:
+  virtual ~Integrator() = default;
+  // Advances s by dt (s.t is advanced by the caller). Derivatives in s at entry are
+  // not used: the integrator evaluates what it needs.
+  virtual void step(State<D>& s, double dt, Stepper<D>& stepper) = 0;
+  virtual int rhs_per_step() const = 0;
+};
+
+struct TimeStepChoice {
+  double dt = 0;
+  std::string criterion;  // which bound set dt
+};
+
+// Reads the diagnostics of the last right-hand side (State::max_accel, max_mu).
+template <int D>
+class TimeStepControl {
+public:
+  virtual ~TimeStepControl() = default;
+  virtual TimeStepChoice next(const State<D>& s) const = 0;
+};
+
+// XSPH transport-velocity correction (SEED-SUMMARY 5.19); eps = 0 means off.
+struct XsphSettings {
+  double eps = 0;
+};
+
+}  // namespace sph

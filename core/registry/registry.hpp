@@ -1,0 +1,83 @@
+#pragma once
+// The plugin registry: one table per slot (kernel, eos, viscosity, ...), keyed by a
+// stable snake_case name. Each entry carries its parameter schema and a factory.
+// Factories run once, when a scene is built: nothing here is touched inside a loop.
+#include <any>
+#include <array>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "core/config/schema.hpp"
+
+namespace sph {
+
+// Validated parameters of one plugin, defaults filled in (read at construction only).
+class Params {
+public:
+  Params() = default;
+  explicit Params(YAML::Node node) : node_(std::move(node)) {}
+  double real(const std::string& key) const;
+  long integer(const std::string& key) const;
+  bool boolean(const std::string& key) const;
+  std::string string(const std::string& key) const;
+  bool has(const std::string& key) const;
+  const YAML::Node& node() const { return node_; }
+
+private:
+  YAML::Node node_;
+};
+
+// Scene-wide constants a plugin may need when it is built (SI units).
+struct BuildContext {
+  int dimension = 2;
+  double dx = 0;      // lattice spacing, m
+  double h = 0;       // smoothing length, m
+  double rho0 = 0;    // reference density, kg/m^3
+  double c0 = 0;      // reference speed of sound, m/s
+  std::array<double, 3> gravity{0, 0, 0};  // m/s^2
+};
+
+struct PluginEntry {
+  std::string slot;
+  std::string name;
+  std::string summary;    // one line
+  std::string reference;  // paper and equation numbers
+  std::vector<Field> params;
+  std::vector<int> dimensions{1, 2, 3};
+  // Returns the slot's object for ctx.dimension (the slot's header says which type).
+  std::function<std::any(const Params&, const BuildContext&)> make;
+
+  bool supports(int dim) const;
+};
+
+class Registry {
+public:
+  void add_slot(std::string slot, std::string doc);
+  void add(PluginEntry entry);  // throws std::logic_error on a duplicate or unknown slot
+
+  const PluginEntry* find(const std::string& slot, const std::string& name) const;
+  const PluginEntry& get(const std::string& slot, const std::string& name) const;
+  std::vector<std::string> names(const std::string& slot) const;  // sorted
+  std::vector<std::string> slots() const;                          // sorted
+  const std::string& slot_doc(const std::string& slot) const;
+  bool has_slot(const std::string& slot) const { return slots_.count(slot) != 0; }
+
+  template <class T>
+  T build(const std::string& slot, const YAML::Node& resolved, const BuildContext& ctx) const {
+    const PluginEntry& e = get(slot, resolved["type"].as<std::string>());
+    return std::any_cast<T>(e.make(Params(resolved), ctx));
+  }
+
+private:
+  std::map<std::string, std::string> slots_;
+  std::map<std::string, std::map<std::string, PluginEntry>> entries_;
+};
+
+// The registry with every built-in plugin (plugins/builtin_plugins.cpp).
+const Registry& builtin_registry();
+
+}  // namespace sph

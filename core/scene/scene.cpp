@@ -1,0 +1,338 @@
+#include "core/scene/scene.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "core/config/errors.hpp"
+#include "core/config/scene_overrides.hpp"
+#include "core/config/yaml_schema.hpp"
+
+namespace sph {
+
+namespace {
+
+constexpr int kSchemaVersion = 1;
+
+std::string vec_text(int dim, double last) {
+  std::string s = "[";
+  for (int d = 0; d < dim; ++d) s += (d ? ", " : "") + fmt::format("{}", d == dim - 1 ? last : 0.0);
+  return s + "]";
+}
+
+Field box_field(std::string key, std::string doc) {
+  return Field::map(std::move(key), std::move(doc),
+                    {Field::vector("min", "lower corner", "m").req(), Field::vector("max", "upper corner", "m").req()});
+}
+
+// The scene schema. Built per dimension because vector defaults (gravity) have D entries.
+std::vector<Field> scene_schema(int dim) {
+  return {
+      Field::integer("schema_version", "scene format version").req().range(kSchemaVersion, kSchemaVersion),
+      Field::string("name", "scene name (default: the file name)"),
+      Field::string("description", "free text"),
+      Field::integer("dimension", "2 (x, z) or 3 (x, y, z); gravity along the last axis").req().range(2, 3),
+      Field::real("dx", "particle lattice spacing", "m").req().positive(),
+      Field::real("h_over_dx", "smoothing length over dx (SPHysics Case1: 0.92 sqrt(2) = 1.3011)").def("1.3").range(0.5, 4.0),
+      Field::string("lattice", "particle arrangement: cubic, or body-centred (bcc, two particles per cell)",
+                    {"cubic", "bcc"})
+          .def("cubic"),
+      Field::map("fluid", "fluid properties",
+                 {Field::real("rho0", "reference density", "kg/m^3").def("1000").positive(),
+                  Field::real("c0", "reference speed of sound (give this or c0_coefficient)", "m/s").positive(),
+                  Field::real("c0_coefficient", "c0 = coefficient sqrt(g H) with H = reference_depth").positive(),
+                  Field::real("reference_depth", "H for c0_coefficient (default: tallest fluid block above the floor)", "m")
+                      .positive()})
+          .def("{}"),
+      Field::vector("gravity", "gravitational acceleration", "m/s^2").def(vec_text(dim, -9.81)),
+      box_field("domain", "particles leaving this box are removed and reported (default: the tank with room above)"),
+      Field::map("geometry", "what is in the scene",
+                 {Field::map("tank", "open-top tank of dynamic boundary particles; min/max are its inner wall rows",
+                             {Field::vector("min", "inner wall rows: floor and left (and front) walls", "m").req(),
+                              Field::vector("max", "inner wall rows: right (and back) walls; top of the walls", "m").req(),
+                              Field::integer("layers", "wall rows (SPHysics DBC: 2)").def("2").range(1, 8)}),
+                  Field::list("fluid_blocks", "boxes filled with fluid particles",
+                              Field::map("block", "a box of fluid",
+                                         {Field::vector("min", "lower corner", "m").req(),
+                                          Field::vector("max", "upper corner", "m").req(),
+                                          Field::vector("velocity", "initial velocity", "m/s").def(vec_text(dim, 0.0))}))
+                      .req()})
+          .req(),
+      Field::map("physics", "the WCSPH model: one plugin per slot (sph plugins lists them)",
+                 {Field::plugin("kernel", "kernel", "smoothing kernel", "wendland"),
+                  Field::plugin("eos", "eos", "equation of state", "tait"),
+                  Field::plugin("density", "density", "density evolution", "continuity"),
+                  Field::plugin("viscosity", "viscosity", "viscous term", "artificial"),
+                  Field::plugin("density_filter", "density_filter", "periodic density filter", "none"),
+                  Field::plugin("boundary", "boundary", "wall model", "dbc"),
+                  Field::plugin("xsph", "xsph", "XSPH correction", "none")})
+          .def("{}"),
+      Field::plugin("integrator", "integrator", "time integration", "predictor_corrector"),
+      Field::plugin("time_step", "time_step", "time-step control", "variable"),
+      Field::real("end_time", "simulated time to reach", "s").req().positive(),
+      Field::integer("max_steps", "stop after this many steps (0: no limit)").def("0").range(0, 1e15),
+      Field::map("output", "what is written and when",
+                 {Field::string("directory", "results folder (default results/NAME; sph run -o overrides)"),
+                  Field::real("interval", "time between VTK frames", "s").def("0.05").positive(),
+                  Field::real("series_interval", "time between rows of series.csv", "s").def("0.005").positive(),
+                  Field::boolean("frames", "write VTK frames").def("true"),
+                  Field::list("fields", "per-particle fields in each frame (position always)",
+                              Field::string("field", "field name",
+                                            {"velocity", "pressure", "density", "kind", "mass", "id", "acceleration"}))
+                      .def("[velocity, pressure, density, kind]")})
+          .def("{}"),
+  };
+}
+
+std::array<double, 3> vec3(const YAML::Node& n) {
+  std::array<double, 3> a{0, 0, 0};
+  for (std::size_t i = 0; i < n.size() && i < 3; ++i) a[i] = n[i].as<double>();
+  return a;
+}
+
+Box box_of(const YAML::Node& n) { return Box{vec3(n["min"]), vec3(n["max"])}; }
+
+SceneIssue issue_at(const std::string& file, const YAML::Node& n, std::string path, std::string msg) {
+  SceneIssue i{file, 0, 0, std::move(path), std::move(msg)};
+  if (n.IsDefined() && n.Mark().line >= 0) {
+    i.line = n.Mark().line + 1;
+    i.column = n.Mark().column + 1;
+  }
+  return i;
+}
+
+Scene build_scene(const YAML::Node& raw_in, const std::string& label, const std::vector<std::string>& overrides,
+                  const Registry& registry) {
+  YAML::Node raw = YAML::Clone(raw_in);
+  if (!raw.IsMap())
+    throw SceneError({SceneIssue{label, 1, 1, "", "a scene is a YAML mapping (key: value lines); see configs/"}});
+  ValidationContext ctx;
+  ctx.file = label;
+  ctx.registry = &registry;
+  ctx.overridden = apply_overrides(raw, overrides);
+  // The dimension decides vector lengths: read it first.
+  int dim = 2;
+  try {
+    if (raw["dimension"].IsDefined()) dim = raw["dimension"].as<int>();
+  } catch (const YAML::Exception&) {
+  }
+  if (dim != 2 && dim != 3) dim = 2;  // the validator reports the bad value
+  ctx.dimension = dim;
+  const YAML::Node res = validate_tree(raw, scene_schema(dim), ctx);
+
+  Scene s;
+  s.file = label;
+  s.dimension = dim;
+  s.resolved = res;
+  std::vector<SceneIssue> issues;
+  s.name = res["name"] ? res["name"].as<std::string>() : std::filesystem::path(label).stem().string();
+  s.resolved["name"] = s.name;
+  s.dx = res["dx"].as<double>();
+  s.h = res["h_over_dx"].as<double>() * s.dx;
+  s.lattice = res["lattice"].as<std::string>();
+  s.gravity = vec3(res["gravity"]);
+  const YAML::Node geo = res["geometry"];
+  if (geo["tank"]) {
+    s.has_tank = true;
+    s.tank = box_of(geo["tank"]);
+    s.tank_layers = geo["tank"]["layers"].as<int>();
+  }
+  for (std::size_t i = 0; i < geo["fluid_blocks"].size(); ++i) {
+    const YAML::Node b = geo["fluid_blocks"][i];
+    s.fluid_blocks.push_back(FluidBlock{box_of(b), vec3(b["velocity"])});
+  }
+  const int up = dim - 1;
+  auto check_box = [&](const Box& b, const std::string& path, const YAML::Node& at) {
+    for (int d = 0; d < dim; ++d)
+      if (!(b.max[d] > b.min[d]))
+        issues.push_back(issue_at(label, raw_in, path, fmt::format("max[{}] = {} must exceed min[{}] = {}", d, b.max[d], d, b.min[d])));
+    (void)at;
+  };
+  if (s.has_tank) check_box(s.tank, "geometry.tank", raw["geometry"]["tank"]);
+  if (s.fluid_blocks.empty())
+    issues.push_back(issue_at(label, raw["geometry"], "geometry.fluid_blocks", "at least one fluid block is needed"));
+  for (std::size_t i = 0; i < s.fluid_blocks.size(); ++i)
+    check_box(s.fluid_blocks[i].box, fmt::format("geometry.fluid_blocks[{}]", i), raw["geometry"]["fluid_blocks"][i]);
+
+  // Fluid: rho0 and c0 (given, or coefficient sqrt(g H)).
+  const YAML::Node fl = res["fluid"];
+  s.rho0 = fl["rho0"].as<double>();
+  const double g = std::abs(s.gravity[up]);
+  if (fl["c0"] && fl["c0_coefficient"]) {
+    issues.push_back(issue_at(label, raw["fluid"], "fluid", "give either c0 or c0_coefficient, not both"));
+  } else if (fl["c0"]) {
+    s.c0 = fl["c0"].as<double>();
+  } else {
+    const double coef = fl["c0_coefficient"] ? fl["c0_coefficient"].as<double>() : 10.0;
+    double depth = 0;
+    if (fl["reference_depth"]) depth = fl["reference_depth"].as<double>();
+    else
+      for (const auto& b : s.fluid_blocks)
+        depth = std::max(depth, b.box.max[up] - (s.has_tank ? s.tank.min[up] : b.box.min[up]));
+    s.c0 = coef * std::sqrt(g * depth);
+    if (!(s.c0 > 0))
+      issues.push_back(issue_at(label, raw["fluid"], "fluid.c0",
+                                "c0 = coefficient sqrt(g H) is not positive (no gravity?): give fluid.c0 in m/s"));
+    s.resolved["fluid"]["c0_coefficient"] = coef;
+    s.resolved["fluid"]["reference_depth"] = depth;
+  }
+  s.resolved["fluid"]["c0_resolved"] = s.c0;
+
+  // Domain: default is the tank (or the fluid) with room above for splashes.
+  if (res["domain"]) {
+    s.domain = box_of(res["domain"]);
+    check_box(s.domain, "domain", raw["domain"]);
+  } else {
+    Box b = s.has_tank ? s.tank : s.fluid_blocks.front().box;
+    for (const auto& fb : s.fluid_blocks)
+      for (int d = 0; d < dim; ++d) {
+        b.min[d] = std::min(b.min[d], fb.box.min[d]);
+        b.max[d] = std::max(b.max[d], fb.box.max[d]);
+      }
+    const double margin = (s.tank_layers + 1) * s.dx;
+    for (int d = 0; d < dim; ++d) {
+      b.min[d] -= margin;
+      b.max[d] += margin;
+    }
+    b.max[up] += 0.5 * (b.max[up] - b.min[up]);
+    s.domain = b;
+    YAML::Node dn;
+    for (int d = 0; d < dim; ++d) {
+      dn["min"].push_back(b.min[d]);
+      dn["max"].push_back(b.max[d]);
+    }
+    dn["min"].SetStyle(YAML::EmitterStyle::Flow);
+    dn["max"].SetStyle(YAML::EmitterStyle::Flow);
+    s.resolved["domain"] = dn;
+  }
+  for (std::size_t i = 0; i < s.fluid_blocks.size(); ++i) {
+    const Box& b = s.fluid_blocks[i].box;
+    bool inside = true;
+    for (int d = 0; d < dim; ++d) inside = inside && b.max[d] > s.domain.min[d] && b.min[d] < s.domain.max[d];
+    if (!inside)
+      issues.push_back(issue_at(label, raw["geometry"]["fluid_blocks"][i], fmt::format("geometry.fluid_blocks[{}]", i),
+                                "the fluid block lies wholly outside the domain"));
+  }
+
+  s.end_time = res["end_time"].as<double>();
+  s.max_steps = res["max_steps"].as<long>();
+  const YAML::Node out = res["output"];
+  s.output_interval = out["interval"].as<double>();
+  s.series_interval = out["series_interval"].as<double>();
+  s.write_frames = out["frames"].as<bool>();
+  for (const auto& f : out["fields"]) s.output_fields.push_back(f.as<std::string>());
+  s.output_directory = out["directory"] ? out["directory"].as<std::string>() : "results/" + s.name;
+  if (!issues.empty()) throw SceneError(std::move(issues));
+  return s;
+}
+
+}  // namespace
+
+BuildContext Scene::build_context() const {
+  BuildContext c;
+  c.dimension = dimension;
+  c.dx = dx;
+  c.h = h;
+  c.rho0 = rho0;
+  c.c0 = c0;
+  c.gravity = gravity;
+  return c;
+}
+
+std::string Scene::resolved_text() const {
+  YAML::Emitter e;
+  e << resolved;
+  return std::string(e.c_str()) + "\n";
+}
+
+Scene load_scene(const std::filesystem::path& file, const std::vector<std::string>& overrides,
+                 const Registry& registry) {
+  std::ifstream in(file);
+  if (!in)
+    throw SceneError({SceneIssue{file.string(), 0, 0, "", "cannot open the scene file (does it exist? is it readable?)"}});
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return load_scene_text(ss.str(), file.string(), overrides, registry);
+}
+
+Scene load_scene_text(const std::string& yaml, const std::string& label, const std::vector<std::string>& overrides,
+                      const Registry& registry) {
+  YAML::Node raw;
+  try {
+    raw = YAML::Load(yaml);
+  } catch (const YAML::ParserException& e) {
+    throw SceneError({SceneIssue{label, e.mark.line + 1, e.mark.column + 1, "", "malformed YAML: " + e.msg}});
+  }
+  return build_scene(raw, label, overrides, registry);
+}
+
+// ---- particle generation ------------------------------------------------------------
+
+namespace {
+
+template <int D>
+void for_lattice(const Box& box, double dx, const std::array<double, 3>& anchor, double offset,
+                 const std::array<double, 3>& lo_ext, const std::array<double, 3>& hi_ext, VecArray<D>& out,
+                 const auto& keep) {
+  const double tol = 1e-9 * dx;
+  std::array<long, 3> k0{0, 0, 0}, k1{0, 0, 0};
+  for (int d = 0; d < D; ++d) {
+    k0[d] = static_cast<long>(std::ceil((box.min[d] - lo_ext[d] - anchor[d] - offset * dx - tol) / dx));
+    k1[d] = static_cast<long>(std::floor((box.max[d] + hi_ext[d] - anchor[d] - offset * dx + tol) / dx));
+  }
+  std::array<long, 3> k{k0[0], D > 1 ? k0[1] : 0, D > 2 ? k0[2] : 0};
+  const long kz1 = D > 2 ? k1[2] : 0, ky1 = D > 1 ? k1[1] : 0;
+  for (k[2] = D > 2 ? k0[2] : 0; k[2] <= kz1; ++k[2])
+    for (k[1] = D > 1 ? k0[1] : 0; k[1] <= ky1; ++k[1])
+      for (k[0] = k0[0]; k[0] <= k1[0]; ++k[0]) {
+        Vec<D> p;
+        for (int d = 0; d < D; ++d) p[d] = anchor[d] + (static_cast<double>(k[d]) + offset) * dx;
+        if (keep(p)) out.push_back(p);
+      }
+}
+
+}  // namespace
+
+template <int D>
+VecArray<D> lattice_points(const Box& box, double dx, const std::string& lattice) {
+  VecArray<D> out;
+  const std::array<double, 3> zero{0, 0, 0};
+  auto all = [](const Vec<D>&) { return true; };
+  for_lattice<D>(box, dx, box.min, 0.0, zero, zero, out, all);
+  if (lattice == "bcc") for_lattice<D>(box, dx, box.min, 0.5, zero, zero, out, all);
+  return out;
+}
+
+template <int D>
+VecArray<D> tank_wall_points(const Box& tank, int layers, double dx, const std::string& lattice) {
+  const bool bcc = lattice == "bcc";
+  const double row = bcc ? 0.5 * dx : dx;
+  const double depth = (layers - 1) * row;
+  const double tol = 1e-9 * dx;
+  std::array<double, 3> lo{0, 0, 0}, hi{0, 0, 0};
+  for (int d = 0; d < D; ++d) {
+    lo[d] = depth;
+    hi[d] = d == D - 1 ? 0.0 : depth;  // open top
+  }
+  // A point is wall if it is not strictly inside the tank (floor and sides only).
+  auto wall = [&](const Vec<D>& p) {
+    for (int d = 0; d < D; ++d) {
+      if (p[d] < tank.min[d] + tol) return true;
+      if (d < D - 1 && p[d] > tank.max[d] - tol) return true;
+    }
+    return false;
+  };
+  VecArray<D> out;
+  for_lattice<D>(tank, dx, tank.min, 0.0, lo, hi, out, wall);
+  if (bcc) for_lattice<D>(tank, dx, tank.min, 0.5, lo, hi, out, wall);
+  return out;
+}
+
+template VecArray<2> lattice_points<2>(const Box&, double, const std::string&);
+template VecArray<3> lattice_points<3>(const Box&, double, const std::string&);
+template VecArray<2> tank_wall_points<2>(const Box&, int, double, const std::string&);
+template VecArray<3> tank_wall_points<3>(const Box&, int, double, const std::string&);
+
+}  // namespace sph

@@ -1,0 +1,75 @@
+#pragma once
+// A scene: the YAML file validated against the scene schema and the plugin registry,
+// with every default filled in (`resolved`), and the numbers the core needs.
+// The schema is in scene.cpp (scene_schema), documented in docs/scenes.md.
+#include <array>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "core/particles/particle_set.hpp"
+#include "core/registry/registry.hpp"
+
+namespace sph {
+
+struct Box {
+  std::array<double, 3> min{0, 0, 0}, max{0, 0, 0};
+};
+
+struct FluidBlock {
+  Box box;
+  std::array<double, 3> velocity{0, 0, 0};  // initial velocity, m/s
+};
+
+struct Scene {
+  std::string file;          // as given
+  std::string name;
+  int dimension = 2;
+  YAML::Node resolved;       // the whole scene, defaults filled in
+
+  double dx = 0;             // lattice spacing, m
+  double h = 0;              // smoothing length, m
+  std::string lattice;       // "cubic" or "bcc"
+  double rho0 = 0, c0 = 0;   // kg/m^3, m/s (c0 resolved from the coefficient if given so)
+  std::array<double, 3> gravity{0, 0, 0};
+  Box domain;                // particles leaving it are removed
+  bool has_tank = false;
+  Box tank;                  // inner wall rows: the wall surface of DBC walls
+  int tank_layers = 2;
+  std::vector<FluidBlock> fluid_blocks;
+  double end_time = 0;       // s
+  long max_steps = 0;        // 0: no limit
+
+  double output_interval = 0;  // s, between VTK frames
+  double series_interval = 0;  // s, between rows of series.csv
+  bool write_frames = true;
+  std::vector<std::string> output_fields;
+  std::string output_directory;
+
+  double floor_z() const { return tank.min[dimension - 1]; }  // floor wall surface, m
+  BuildContext build_context() const;
+  std::string resolved_text() const;  // YAML of `resolved`
+};
+
+// Reads, overrides (--set) and validates a scene. Throws SceneError (every issue, with
+// file:line:column) on bad input, never returns a half-valid scene.
+Scene load_scene(const std::filesystem::path& file, const std::vector<std::string>& overrides = {},
+                 const Registry& registry = builtin_registry());
+
+// Same, from YAML text (tests); `label` stands for the file name in messages.
+Scene load_scene_text(const std::string& yaml, const std::string& label, const std::vector<std::string>& overrides = {},
+                      const Registry& registry = builtin_registry());
+
+// Lattice points in `box` (both ends included to within 1e-9 dx), anchored at box.min:
+// cubic: min + k dx; bcc: also min + (k + 1/2) dx (two particles per dx^D cell).
+template <int D>
+VecArray<D> lattice_points(const Box& box, double dx, const std::string& lattice);
+
+// Wall particles of an open-top tank whose inner wall rows lie on `tank` (floor and
+// sides), `layers` rows deep (rows dx/2 apart on a bcc lattice, dx on a cubic one).
+template <int D>
+VecArray<D> tank_wall_points(const Box& tank, int layers, double dx, const std::string& lattice);
+
+}  // namespace sph

@@ -1,0 +1,88 @@
+#pragma once
+// A run: builds the particles and the plugins from a Scene, then the time loop
+//   dt = time_step(state); sort neighbours; integrator.step(state, dt, rhs);
+//   t += dt; filters; remove particles that left the domain; observers.
+#include <chrono>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "core/io/run_summary.hpp"
+#include "core/physics/slots.hpp"
+#include "core/scene/scene.hpp"
+#include "core/sim/state.hpp"
+#include "plugins/viscosity/viscosity.hpp"
+
+namespace sph {
+
+// The plugins of one run, built once from the scene.
+template <int D>
+struct Model {
+  Kernel<D> kernel;
+  Viscosity viscosity;
+  XsphSettings xsph;
+  std::shared_ptr<EquationOfState> eos;
+  std::shared_ptr<BoundaryModel<D>> boundary;
+  std::shared_ptr<DensityFilter<D>> filter;
+  std::shared_ptr<Integrator<D>> integrator;
+  std::shared_ptr<TimeStepControl<D>> time_step;
+};
+
+// Global measurements of the current state (series.csv columns).
+struct Measurements {
+  double kinetic = 0;        // J (2D: J per m of width)
+  double potential = 0;      // J, relative to z = 0
+  double max_speed = 0;      // m/s
+  double front = 0;          // m: largest x of fluid less than 0.1 m above the floor's wall surface
+  double mean_p_fluid = 0;   // Pa, over fluid particles
+  double mean_p_all = 0;     // Pa, over fluid and wall particles (the thesis' definition)
+  double max_density_deviation = 0;  // max |rho/rho0 - 1| over fluid
+};
+
+template <int D>
+class Simulation final : private Stepper<D> {
+public:
+  explicit Simulation(const Scene& scene);
+
+  // One step of the time loop (no output). Throws RuntimeFailure if the state breaks.
+  void advance();
+  // Steps until t >= t_end (or the scene's max_steps), no output.
+  void run_until(double t_end);
+
+  Measurements measure() const;
+  // SPH interpolation of pressure at x over fluid neighbours with Shepard normalisation;
+  // NaN if no fluid particle is within the support.
+  double pressure_at(const Vec<D>& x) const;
+
+  State<D>& state() { return s_; }
+  const State<D>& state() const { return s_; }
+  const Model<D>& model() const { return model_; }
+  const Scene& scene() const { return scene_; }
+  const std::string& last_dt_criterion() const { return dt_criterion_; }
+  double last_dt() const { return dt_; }
+
+private:
+  void rhs(State<D>& s) override;
+  void derive(State<D>& s) override;
+  void sort_neighbours();
+  void remove_lost_particles();
+  void check_health() const;
+
+  Scene scene_;
+  Model<D> model_;
+  State<D> s_;
+  double support_ = 0;
+  double dt_ = 0;
+  std::string dt_criterion_;
+};
+
+struct RunOptions {
+  std::filesystem::path output_dir;  // empty: the scene's output.directory
+  bool progress = true;              // progress line on the terminal
+};
+
+// Runs a scene with all output (frames, series, summary, log). Returns the exit code.
+int run_scene(const Scene& scene, const RunOptions& options);
+
+}  // namespace sph

@@ -1,0 +1,37 @@
+#pragma once
+// Everything a run evolves, in flat arrays: the fluid and wall particle sets, their
+// place in the cell grid, the clock, and the scene constants the right-hand side reads.
+#include <cstdint>
+#include <vector>
+
+#include "core/neighbours/cell_grid.hpp"
+#include "core/particles/particle_set.hpp"
+
+namespace sph {
+
+template <int D>
+struct State {
+  ParticleSet<D> fluid;
+  ParticleSet<D> walls;
+
+  CellGrid<D> grid;
+  typename CellGrid<D>::Index fluid_cells, wall_cells;
+
+  double t = 0;    // simulated time, s
+  long step = 0;   // completed steps
+
+  // Scene constants (SI).
+  double h = 0, dx = 0, rho0 = 0, c0 = 0;
+  Vec<D> gravity = Vec<D>::Zero();
+
+  // Written by each right-hand-side evaluation, read by the time-step control:
+  double max_accel = 0;  // max_a |dv_a/dt|, m/s^2
+  double max_mu = 0;     // max_a max_b |h v_ab . r_ab / (r_ab^2 + eta^2)|, m/s
+
+  // Fluid particles that left the domain: removed from the computation, kept here
+  // with the time they left, and reported.
+  ParticleSet<D> lost;
+  std::vector<double> lost_time;
+};
+
+}  // namespace sph

@@ -1,0 +1,238 @@
+// The one list of built-in plugins. Registration is explicit (no self-registering
+// statics), so the linker cannot drop any; tests/test_registry.cpp checks the list.
+#include <memory>
+#include <stdexcept>
+
+#include "core/registry/registry.hpp"
+#include "plugins/boundary/dynamic_boundary.hpp"
+#include "plugins/eos/tait.hpp"
+#include "plugins/filters/mls.hpp"
+#include "plugins/filters/no_filter.hpp"
+#include "plugins/integrators/predictor_corrector.hpp"
+#include "plugins/kernels/kernel.hpp"
+#include "plugins/timestep/variable_time_step.hpp"
+#include "plugins/viscosity/viscosity.hpp"
+
+namespace sph {
+
+namespace {
+
+// Calls f(std::integral_constant<int, D>) for the run-time dimension.
+template <class F>
+std::any for_dimension(int dim, F&& f) {
+  switch (dim) {
+    case 1: return f(std::integral_constant<int, 1>{});
+    case 2: return f(std::integral_constant<int, 2>{});
+    case 3: return f(std::integral_constant<int, 3>{});
+  }
+  throw std::logic_error("dimension must be 1, 2 or 3");
+}
+
+// For plugins that act on a State (2D and 3D runs).
+template <class F>
+std::any for_run_dimension(int dim, F&& f) {
+  switch (dim) {
+    case 2: return f(std::integral_constant<int, 2>{});
+    case 3: return f(std::integral_constant<int, 3>{});
+  }
+  throw std::logic_error("runs are 2D or 3D");
+}
+
+void register_kernels(Registry& r) {
+  r.add({.slot = "kernel",
+         .name = "wendland",
+         .summary = "Wendland C2 (SPHysics' quintic), support 2h",
+         .reference = "Wendland (1995); SEED-SUMMARY kernel table (3.24)",
+         .params = {},
+         .dimensions = {1, 2, 3},
+         .make = [](const Params&, const BuildContext& c) {
+           return for_dimension(c.dimension, [&](auto d) { return std::any(Kernel<d()>{WendlandQuintic<d()>(c.h)}); });
+         }});
+}
+
+void register_eos(Registry& r) {
+  r.add({.slot = "eos",
+         .name = "tait",
+         .summary = "Tait: P = B((rho/rho0)^gamma - 1), B = c0^2 rho0 / gamma",
+         .reference = "Monaghan (1994); SEED-SUMMARY (4.2)",
+         .params = {Field::real("gamma", "polytropic exponent").def("7").range(1.0, 20.0)},
+         .dimensions = {1, 2, 3},
+         .make = [](const Params& p, const BuildContext& c) {
+           return std::any(std::shared_ptr<EquationOfState>(std::make_shared<TaitEos>(c.rho0, c.c0, p.real("gamma"))));
+         }});
+}
+
+void register_density(Registry& r) {
+  r.add({.slot = "density",
+         .name = "continuity",
+         .summary = "density evolved by the continuity equation over fluid and wall neighbours",
+         .reference = "SEED-SUMMARY (4.4)",
+         .params = {},
+         .dimensions = {2, 3},
+         .make = [](const Params&, const BuildContext&) { return std::any(std::string("continuity")); }});
+}
+
+void register_viscosity(Registry& r) {
+  r.add({.slot = "viscosity",
+         .name = "none",
+         .summary = "inviscid: no viscous term",
+         .reference = "",
+         .params = {},
+         .dimensions = {1, 2, 3},
+         .make = [](const Params&, const BuildContext&) { return std::any(Viscosity{NoViscosity{}}); }});
+  r.add({.slot = "viscosity",
+         .name = "artificial",
+         .summary = "Monaghan artificial viscosity, Pi_ab = (-alpha c mu + beta mu^2) / rho for approaching pairs",
+         .reference = "Monaghan (1992); SEED-SUMMARY (5.3)",
+         .params = {Field::real("alpha", "linear coefficient (SPHysics: 0.01-0.5)").def("0.3").range(0.0, 10.0),
+                    Field::real("beta", "quadratic coefficient (SPHysics has none: 0)").def("0").range(0.0, 10.0)},
+         .dimensions = {1, 2, 3},
+         .make = [](const Params& p, const BuildContext& c) {
+           ArtificialViscosity v;
+           v.alpha = p.real("alpha");
+           v.beta = p.real("beta");
+           v.h = c.h;
+           v.eta2 = 0.01 * c.h * c.h;
+           return std::any(Viscosity{v});
+         }});
+}
+
+void register_filters(Registry& r) {
+  r.add({.slot = "density_filter",
+         .name = "none",
+         .summary = "no density filter",
+         .reference = "",
+         .params = {},
+         .dimensions = {2, 3},
+         .make = [](const Params&, const BuildContext& c) {
+           return for_run_dimension(c.dimension, [](auto d) {
+             return std::any(std::shared_ptr<DensityFilter<d()>>(std::make_shared<NoFilter<d()>>()));
+           });
+         }});
+  r.add({.slot = "density_filter",
+         .name = "mls",
+         .summary = "first-order moving-least-squares density reinitialisation every N steps (Shepard where singular)",
+         .reference = "Dilts (1999), Colagrossi & Landrini (2003); SEED-SUMMARY (5.6-5.11)",
+         .params = {Field::integer("every", "apply every N steps (the thesis: 20-50, 30 used)").def("30").range(1, 1e9),
+                    Field::real("min_rcond",
+                                "smallest/largest LDLT pivot of the MLS matrix below which a particle falls back to Shepard")
+                        .def("1e-4")
+                        .range(0.0, 1.0),
+                    Field::boolean("include_walls", "sum over wall neighbours too (SPHysics: fluid only)").def("false")},
+         .dimensions = {2, 3},
+         .make = [](const Params& p, const BuildContext& c) {
+           return for_run_dimension(c.dimension, [&](auto d) {
+             return std::any(std::shared_ptr<DensityFilter<d()>>(
+                 std::make_shared<MlsFilter<d()>>(p.integer("every"), p.real("min_rcond"), p.boolean("include_walls"))));
+           });
+         }});
+}
+
+void register_boundaries(Registry& r) {
+  r.add({.slot = "boundary",
+         .name = "dbc",
+         .summary = "dynamic boundary particles: walls obey continuity and the equation of state, fixed in place",
+         .reference = "Dalrymple & Knio (2001); Crespo et al. (2007)",
+         .params = {Field::boolean("clamp_density_to_rho0", "keep wall density >= rho0 so walls never attract fluid")
+                        .def("true"),
+                    Field::integer("density_every", "integrate wall density every N steps (SPHysics Case1: 15)")
+                        .def("1")
+                        .range(1, 1e6)},
+         .dimensions = {2, 3},
+         .make = [](const Params& p, const BuildContext& c) {
+           return for_run_dimension(c.dimension, [&](auto d) {
+             return std::any(std::shared_ptr<BoundaryModel<d()>>(
+                 std::make_shared<DynamicBoundary<d()>>(p.boolean("clamp_density_to_rho0"), p.integer("density_every"))));
+           });
+         }});
+}
+
+void register_xsph(Registry& r) {
+  r.add({.slot = "xsph",
+         .name = "none",
+         .summary = "particles move with their own velocity",
+         .reference = "",
+         .params = {},
+         .dimensions = {2, 3},
+         .make = [](const Params&, const BuildContext&) { return std::any(XsphSettings{0.0}); }});
+  r.add({.slot = "xsph",
+         .name = "monaghan",
+         .summary = "XSPH: particles move with velocity blended with their neighbours'",
+         .reference = "Monaghan (1989); SEED-SUMMARY (5.19)",
+         .params = {Field::real("eps", "blending factor").def("0.5").range(0.0, 1.0)},
+         .dimensions = {2, 3},
+         .make = [](const Params& p, const BuildContext&) { return std::any(XsphSettings{p.real("eps")}); }});
+}
+
+void register_integrators(Registry& r) {
+  r.add({.slot = "integrator",
+         .name = "predictor_corrector",
+         .summary = "Monaghan's predictor-corrector, two right-hand sides per step",
+         .reference = "Monaghan (1989); SEED-SUMMARY (5.23-5.38)",
+         .params = {},
+         .dimensions = {2, 3},
+         .make = [](const Params&, const BuildContext& c) {
+           return for_run_dimension(c.dimension, [](auto d) {
+             return std::any(std::shared_ptr<Integrator<d()>>(std::make_shared<PredictorCorrector<d()>>()));
+           });
+         }});
+}
+
+void register_time_steps(Registry& r) {
+  r.add({.slot = "time_step",
+         .name = "variable",
+         .summary = "dt = CFL min(sqrt(h/|f|), h/(c0 + max mu)) from the last forces",
+         .reference = "Monaghan & Kos (1999); SEED-SUMMARY",
+         .params = {Field::real("cfl", "Courant number").def("0.2").range(0.0, 1.0).positive(),
+                    Field::real("dt_max", "upper bound on dt, 0 for none", "s").def("0").range(0.0, {})},
+         .dimensions = {2, 3},
+         .make = [](const Params& p, const BuildContext& c) {
+           return for_run_dimension(c.dimension, [&](auto d) {
+             return std::any(std::shared_ptr<TimeStepControl<d()>>(
+                 std::make_shared<VariableTimeStep<d()>>(p.real("cfl"), p.real("dt_max"))));
+           });
+         }});
+  r.add({.slot = "time_step",
+         .name = "fixed",
+         .summary = "a constant time step",
+         .reference = "",
+         .params = {Field::real("dt", "time step", "s").req().positive()},
+         .dimensions = {2, 3},
+         .make = [](const Params& p, const BuildContext& c) {
+           return for_run_dimension(c.dimension, [&](auto d) {
+             return std::any(std::shared_ptr<TimeStepControl<d()>>(std::make_shared<FixedTimeStep<d()>>(p.real("dt"))));
+           });
+         }});
+}
+
+Registry make_builtin_registry() {
+  Registry r;
+  r.add_slot("kernel", "smoothing kernel W(r, h), support 2h");
+  r.add_slot("eos", "equation of state: pressure from density");
+  r.add_slot("density", "how density evolves");
+  r.add_slot("viscosity", "viscous term of the momentum equation");
+  r.add_slot("density_filter", "periodic density reinitialisation");
+  r.add_slot("boundary", "wall treatment");
+  r.add_slot("xsph", "transport-velocity correction");
+  r.add_slot("integrator", "time integration scheme");
+  r.add_slot("time_step", "time-step control");
+  register_kernels(r);
+  register_eos(r);
+  register_density(r);
+  register_viscosity(r);
+  register_filters(r);
+  register_boundaries(r);
+  register_xsph(r);
+  register_integrators(r);
+  register_time_steps(r);
+  return r;
+}
+
+}  // namespace
+
+const Registry& builtin_registry() {
+  static const Registry registry = make_builtin_registry();
+  return registry;
+}
+
+}  // namespace sph

@@ -1,0 +1,20 @@
+#pragma once
+// The kernel slot: a closed set of kernel types, visited once per pair loop so that the
+// loop body is specialised (inlined W and grad W, no dispatch per pair). A new kernel
+// is a new header plus one line in this variant and one registration.
+#include <variant>
+
+#include "plugins/kernels/wendland_quintic.hpp"
+
+namespace sph {
+
+template <int D>
+using Kernel = std::variant<WendlandQuintic<D>>;
+
+// Support radius (m) of whichever kernel is held.
+template <int D>
+double kernel_support(const Kernel<D>& k) {
+  return std::visit([](const auto& kk) { return kk.support; }, k);
+}
+
+}  // namespace sph

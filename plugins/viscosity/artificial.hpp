@@ -1,0 +1,23 @@
+#pragma once
+// Monaghan (1992) artificial viscosity, SEED-SUMMARY (5.3):
+//   Pi_ab = (-alpha c_ab mu_ab + beta mu_ab^2) / rho_ab  if v_ab . r_ab < 0, else 0,
+//   mu_ab = h v_ab . r_ab / (r_ab^2 + eta^2), eta^2 = 0.01 h^2,
+// with c_ab, rho_ab the pair means. Its acceleration on a: -m_b Pi_ab grad_a W_ab.
+// alpha, beta dimensionless; h in m.
+#include "core/particles/particle_set.hpp"
+
+namespace sph {
+
+struct ArtificialViscosity {
+  static constexpr const char* kName = "artificial";
+  double alpha = 0.3, beta = 0.0, h = 0, eta2 = 0;
+
+  // Pi_ab given v_ab . r_ab, r_ab^2, and the pair means of c and rho.
+  double pi(double vr, double r2, double c_mean, double rho_mean) const {
+    if (vr >= 0.0) return 0.0;
+    const double mu = h * vr / (r2 + eta2);
+    return (-alpha * c_mean * mu + beta * mu * mu) / rho_mean;
+  }
+};
+
+}  // namespace sph

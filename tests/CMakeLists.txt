@@ -1,0 +1,27 @@
+# Unit, physics and validation tests (doctest), run by ctest:
+#   ctest -L unit          fast checks of the registry, scene validation, neighbour search, kernel
+#   ctest -L physics       short simulations checked against analytic results
+#   ctest -L validation    the thesis' cases against published data (long)
+find_package(doctest REQUIRED)
+
+# One doctest main shared by every test executable.
+add_library(sph_doctest_main OBJECT doctest_main.cpp)
+target_link_libraries(sph_doctest_main PUBLIC doctest::doctest)
+
+# sph_test(NAME LABEL): builds tests/NAME.cpp with the core, the built-in plugins and
+# doctest, and registers it with ctest under LABEL.
+function(sph_test NAME LABEL)
+  add_executable(${NAME} ${NAME}.cpp $<TARGET_OBJECTS:sph_doctest_main> $<TARGET_OBJECTS:sph_plugins>)
+  target_link_libraries(${NAME} PRIVATE sph_core doctest::doctest)
+  target_compile_definitions(${NAME} PRIVATE SPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_test(NAME ${NAME} COMMAND ${NAME} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(${NAME} PROPERTIES LABELS ${LABEL} TIMEOUT 1800)
+endfunction()
+
+sph_test(test_registry unit)
+sph_test(test_neighbours unit)
+sph_test(test_kernel unit)
+
+# Physics and validation tests (added separately):
+#   sph_test(test_still_tank physics)
+#   sph_test(test_dambreak_box validation)

@@ -1,0 +1,362 @@
+// The cell-linked neighbour search (core/neighbours/cell_grid.hpp) against brute force:
+// random particles, particles exactly on cell faces, particles that move out of the first
+// bounding box, and a second particle set (walls) partly outside the grid.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <random>
+#include <set>
+#include <vector>
+
+#include <doctest/doctest.h>
+
+#include "core/neighbours/cell_grid.hpp"
+#include "core/particles/particle_set.hpp"
+
+using namespace sph;
+
+namespace {
+
+using Dims = std::tuple<std::integral_constant<int, 1>, std::integral_constant<int, 2>, std::integral_constant<int, 3>>;
+
+template <int D>
+VecArray<D> random_points(std::size_t n, const Vec<D>& lo, const Vec<D>& hi, std::mt19937& rng) {
+  VecArray<D> out(n);
+  for (auto& p : out)
+    for (int d = 0; d < D; ++d) p[d] = std::uniform_real_distribution<double>(lo[d], hi[d])(rng);
+  return out;
+}
+
+template <int D>
+void bbox(const VecArray<D>& x, Vec<D>& lo, Vec<D>& hi) {
+  lo = Vec<D>::Constant(std::numeric_limits<double>::infinity());
+  hi = -lo;
+  for (const auto& p : x) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+}
+
+// One particle set sorted into a grid, positions already reordered (new[i] = old[order[i]]).
+template <int D>
+struct Sorted {
+  VecArray<D> x;
+  std::vector<std::uint32_t> order;
+  typename CellGrid<D>::Index index;
+};
+
+// Sorts `x` into `g`, applies the order and checks everything sort() promises.
+template <int D>
+Sorted<D> sort_and_check(const CellGrid<D>& g, const VecArray<D>& x) {
+  Sorted<D> s;
+  s.order = g.sort(x, s.index);
+  const std::size_t n = x.size();
+  REQUIRE(s.order.size() == n);
+  // A permutation.
+  std::vector<char> seen(n, 0);
+  for (auto o : s.order) {
+    REQUIRE(o < n);
+    REQUIRE(seen[o] == 0);
+    seen[o] = 1;
+  }
+  s.x.resize(n);
+  for (std::size_t i = 0; i < n; ++i) s.x[i] = x[s.order[i]];
+
+  // Cell table: cell c holds [start[c], start[c + 1]), all binned particles.
+  const auto& st = s.index.start;
+  REQUIRE(st.size() == g.cell_count() + 1);
+  CHECK(st.front() == 0);
+  CHECK(st.back() == s.index.binned);
+  CHECK(std::is_sorted(st.begin(), st.end()));
+  REQUIRE(s.index.binned <= n);
+  std::size_t inside_count = 0;
+  for (const auto& p : x) inside_count += g.inside(p) ? 1 : 0;
+  CHECK(s.index.binned == inside_count);
+  for (std::size_t c = 0; c < g.cell_count(); ++c)
+    for (std::uint32_t i = st[c]; i < st[c + 1]; ++i) {
+      CHECK(g.inside(s.x[i]));
+      CHECK(g.cell_of(s.x[i]) == c);
+      if (i > st[c]) CHECK(s.order[i - 1] < s.order[i]);  // stable within a cell
+    }
+  // Particles outside the grid come after index.binned, in their original order.
+  for (std::size_t i = s.index.binned; i < n; ++i) {
+    CHECK_FALSE(g.inside(s.x[i]));
+    if (i > s.index.binned) CHECK(s.order[i - 1] < s.order[i]);
+  }
+  return s;
+}
+
+template <int D>
+bool within(const Vec<D>& a, const Vec<D>& b, double r) {
+  return (a - b).norm() <= r;
+}
+
+// Indices of `s` within r of q found through the grid's ranges; checks the ranges too.
+template <int D>
+std::vector<std::uint32_t> grid_neighbours(const CellGrid<D>& g, const Sorted<D>& s, const Vec<D>& q, double r,
+                                           std::size_t* candidates = nullptr) {
+  std::vector<std::uint32_t> out;
+  std::vector<char> visited(s.x.size(), 0);
+  std::size_t cand = 0;
+  for (const auto& rg : g.ranges(q, s.index)) {
+    REQUIRE(rg.begin <= rg.end);
+    REQUIRE(rg.end <= s.index.binned);
+    for (std::uint32_t j = rg.begin; j < rg.end; ++j) {
+      REQUIRE(visited[j] == 0);  // ranges do not overlap
+      visited[j] = 1;
+      ++cand;
+      if (within<D>(q, s.x[j], r)) out.push_back(j);
+    }
+  }
+  if (candidates) *candidates = cand;
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// Indices j < limit of `s` within r of q, by brute force.
+template <int D>
+std::vector<std::uint32_t> brute_neighbours(const Sorted<D>& s, const Vec<D>& q, double r, std::size_t limit) {
+  std::vector<std::uint32_t> out;
+  for (std::size_t j = 0; j < limit; ++j)
+    if (within<D>(q, s.x[j], r)) out.push_back(static_cast<std::uint32_t>(j));
+  return out;
+}
+
+// For every query: the grid finds exactly the binned particles within the cell size.
+// If `all_reachable`, no unbinned particle may be within reach either (queries inside
+// the covered box). Returns the total number of neighbour pairs (so callers can check
+// the test saw some).
+template <int D>
+std::size_t compare_with_brute_force(const CellGrid<D>& g, const Sorted<D>& s, const VecArray<D>& queries,
+                                     bool all_reachable) {
+  const double r = g.cell_size();
+  std::size_t pairs = 0, candidates = 0;
+  for (std::size_t i = 0; i < queries.size(); ++i) {
+    const Vec<D>& q = queries[i];
+    REQUIRE(g.inside(q));
+    std::size_t c = 0;
+    const auto found = grid_neighbours<D>(g, s, q, r, &c);
+    const auto expected = brute_neighbours<D>(s, q, r, all_reachable ? s.x.size() : s.index.binned);
+    CAPTURE(i);
+    CAPTURE(q.transpose());
+    CHECK(found == expected);
+    pairs += found.size();
+    candidates += c;
+  }
+  // The grid must prune: far fewer candidates than all pairs (a grid returning every
+  // particle as a candidate would pass the set comparison).
+  if (s.x.size() > 500) CHECK(candidates < queries.size() * s.x.size() / 4);
+  return pairs;
+}
+
+template <int D>
+Vec<D> vec_of(std::initializer_list<double> v) {
+  Vec<D> out;
+  int d = 0;
+  for (double x : v)
+    if (d < D) out[d++] = x;
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE_TEMPLATE_DEFINE("cell grid equals brute force on random particles", T, random_particles) {
+  constexpr int D = T::value;
+  std::mt19937 rng(20240611u + D);
+  const double cell = 0.1;
+  const std::size_t n = D == 1 ? 400 : (D == 2 ? 3000 : 6000);
+  const Vec<D> lo0 = vec_of<D>({-0.3, 0.2, 1.0}), hi0 = vec_of<D>({0.9, 1.1, 1.7});
+  const VecArray<D> x = random_points<D>(n, lo0, hi0, rng);
+  Vec<D> lo, hi;
+  bbox<D>(x, lo, hi);
+  CellGrid<D> g;
+  g.cover(lo, hi, cell);
+  CHECK(g.cell_size() == cell);
+  // The grid spans the box plus at least one cell on each side.
+  for (int d = 0; d < D; ++d) {
+    CHECK(g.origin()[d] <= lo[d] - cell + 1e-12);
+    CHECK(g.origin()[d] + g.dims()[d] * cell >= hi[d] + cell);
+  }
+  const Sorted<D> s = sort_and_check<D>(g, x);
+  CHECK(s.index.binned == n);
+  // Queries: every particle, and random points anywhere in the grid (margin cells included).
+  CHECK(compare_with_brute_force<D>(g, s, s.x, true) > n);
+  Vec<D> glo, ghi;
+  for (int d = 0; d < D; ++d) {
+    glo[d] = g.origin()[d];
+    ghi[d] = g.origin()[d] + g.dims()[d] * cell * (1 - 1e-12);
+  }
+  compare_with_brute_force<D>(g, s, random_points<D>(500, glo, ghi, rng), true);
+}
+TEST_CASE_TEMPLATE_APPLY(random_particles, Dims);
+
+TEST_CASE_TEMPLATE_DEFINE("cell grid with particles exactly on cell faces", T, faces) {
+  constexpr int D = T::value;
+  std::mt19937 rng(7u + D);
+  for (double cell : {0.25, 0.1, 0.039 * 2}) {
+    CAPTURE(cell);
+    const Vec<D> lo = vec_of<D>({0.3, -0.2, 0.05}), hi = vec_of<D>({1.2, 0.5, 0.8});
+    CellGrid<D> g;
+    g.cover(lo, hi, cell);
+    const auto& o = g.origin();
+    const auto& dims = g.dims();
+    // Lattice of cell corners origin + k cell (every face, edge and corner of the grid),
+    // the same lattice nudged by one ulp either way, and random particles in between.
+    VecArray<D> x;
+    std::array<int, 3> k{0, 0, 0};
+    const int kz = D > 2 ? dims[2] : 0, ky = D > 1 ? dims[1] : 0;
+    for (k[2] = 0; k[2] <= kz; ++k[2])
+      for (k[1] = 0; k[1] <= ky; ++k[1])
+        for (k[0] = 0; k[0] <= dims[0]; ++k[0]) {
+          Vec<D> p;
+          for (int d = 0; d < D; ++d) p[d] = o[d] + k[d] * cell;
+          x.push_back(p);
+          Vec<D> up = p, down = p;
+          for (int d = 0; d < D; ++d) {
+            up[d] = std::nextafter(p[d], 1e300);
+            down[d] = std::nextafter(p[d], -1e300);
+          }
+          x.push_back(up);
+          x.push_back(down);
+        }
+    // Points on one face only (one coordinate on a face, the others random).
+    for (int i = 0; i < 300; ++i) {
+      Vec<D> p;
+      for (int d = 0; d < D; ++d)
+        p[d] = std::uniform_real_distribution<double>(o[d], o[d] + dims[d] * cell)(rng);
+      const int axis = i % D;
+      p[axis] = o[axis] + std::uniform_int_distribution<int>(0, dims[axis])(rng) * cell;
+      x.push_back(p);
+    }
+    const Sorted<D> s = sort_and_check<D>(g, x);
+    // Corners on the far faces (k = dims) lie outside the grid: some particles are unbinned.
+    CHECK(s.index.binned < x.size());
+    CHECK(s.index.binned > 0);
+    // Queries: every binned particle (all lie inside the grid); neighbours among binned ones.
+    VecArray<D> queries(s.x.begin(), s.x.begin() + s.index.binned);
+    CHECK(compare_with_brute_force<D>(g, s, queries, false) > queries.size());
+    // Queries inside the covered box [lo, hi]: every particle within reach is binned.
+    VecArray<D> inner;
+    for (const auto& q : queries) {
+      bool in = true;
+      for (int d = 0; d < D; ++d) in = in && q[d] >= lo[d] && q[d] <= hi[d];
+      if (in) inner.push_back(q);
+    }
+    REQUIRE(inner.size() > 10);
+    compare_with_brute_force<D>(g, s, inner, true);
+  }
+}
+TEST_CASE_TEMPLATE_APPLY(faces, Dims);
+
+TEST_CASE_TEMPLATE_DEFINE("cell grid after particles move out of the first bounding box", T, moving) {
+  constexpr int D = T::value;
+  std::mt19937 rng(99u + D);
+  const double cell = 0.08;
+  const std::size_t n = D == 1 ? 300 : (D == 2 ? 2000 : 4000);
+  VecArray<D> x = random_points<D>(n, Vec<D>::Zero(), Vec<D>::Constant(0.6), rng);
+  Vec<D> lo, hi;
+  bbox<D>(x, lo, hi);
+  CellGrid<D> g;
+  g.cover(lo, hi, cell);
+  Sorted<D> s = sort_and_check<D>(g, x);
+  REQUIRE(s.index.binned == n);
+  compare_with_brute_force<D>(g, s, s.x, true);
+
+  // Move the sorted particles: a drift, noise, and a third thrown well outside the old grid.
+  VecArray<D> moved = s.x;
+  std::normal_distribution<double> noise(0.0, 0.05);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int d = 0; d < D; ++d) moved[i][d] += 0.1 + noise(rng);
+    if (i % 3 == 0) moved[i][0] += 1.5;
+  }
+  // Sorted into the old grid, the particles that left it come after index.binned.
+  const Sorted<D> stale = sort_and_check<D>(g, moved);
+  CHECK(stale.index.binned < n);
+  CHECK(stale.index.binned > 0);
+
+  // Re-cover on the new bounding box and sort again.
+  Vec<D> lo2, hi2;
+  bbox<D>(moved, lo2, hi2);
+  CHECK(hi2[0] > hi[0] + 1.0);
+  g.cover(lo2, hi2, cell);
+  const Sorted<D> s2 = sort_and_check<D>(g, moved);
+  CHECK(s2.index.binned == n);
+  CHECK(compare_with_brute_force<D>(g, s2, s2.x, true) > n);
+  // The stable ids survive: s2's particles are the moved ones, in a new order.
+  std::vector<std::uint32_t> sorted_order = s2.order;
+  std::sort(sorted_order.begin(), sorted_order.end());
+  for (std::size_t i = 0; i < n; ++i) CHECK(sorted_order[i] == i);
+
+  // And once more, moving back inside a smaller box (the grid shrinks).
+  VecArray<D> back = random_points<D>(n, Vec<D>::Constant(0.2), Vec<D>::Constant(0.4), rng);
+  bbox<D>(back, lo, hi);
+  const std::size_t big = g.cell_count();
+  g.cover(lo, hi, cell);
+  CHECK(g.cell_count() < big);
+  const Sorted<D> s3 = sort_and_check<D>(g, back);
+  compare_with_brute_force<D>(g, s3, s3.x, true);
+}
+TEST_CASE_TEMPLATE_APPLY(moving, Dims);
+
+TEST_CASE_TEMPLATE_DEFINE("cell grid with a second set (walls) partly outside the grid", T, walls) {
+  constexpr int D = T::value;
+  std::mt19937 rng(4242u + D);
+  const double cell = 0.078;
+  // Fluid in a box; walls: a thick shell around it, plus some far away from the box.
+  const std::size_t nf = D == 1 ? 200 : (D == 2 ? 1500 : 3000);
+  const VecArray<D> fluid = random_points<D>(nf, Vec<D>::Constant(0.1), Vec<D>::Constant(0.7), rng);
+  VecArray<D> walls;
+  for (const auto& p : random_points<D>(D == 3 ? 20000 : 4000, Vec<D>::Constant(-0.2), Vec<D>::Constant(1.0), rng)) {
+    bool in_fluid_box = true;
+    for (int d = 0; d < D; ++d) in_fluid_box = in_fluid_box && p[d] > 0.1 && p[d] < 0.7;
+    if (!in_fluid_box) walls.push_back(p);
+  }
+  for (const auto& p : random_points<D>(100, Vec<D>::Constant(50.0), Vec<D>::Constant(60.0), rng)) walls.push_back(p);
+  for (const auto& p : random_points<D>(100, Vec<D>::Constant(-60.0), Vec<D>::Constant(-50.0), rng)) walls.push_back(p);
+  std::shuffle(walls.begin(), walls.end(), rng);
+
+  Vec<D> lo, hi;
+  bbox<D>(fluid, lo, hi);
+  CellGrid<D> g;
+  g.cover(lo, hi, cell);
+  const Sorted<D> f = sort_and_check<D>(g, fluid);
+  const Sorted<D> w = sort_and_check<D>(g, walls);
+  REQUIRE(f.index.binned == nf);
+  // The far-away walls (and the outer part of the shell) are placed after binned.
+  CHECK(w.index.binned + 200 <= walls.size());
+  CHECK(w.index.binned > 0);
+  for (std::size_t i = w.index.binned; i < walls.size(); ++i) CHECK_FALSE(g.inside(w.x[i]));
+  std::size_t far = 0;
+  for (std::size_t i = w.index.binned; i < walls.size(); ++i) far += w.x[i].norm() > 40.0 ? 1 : 0;
+  CHECK(far == 200);
+
+  // Fluid queries: every wall particle within reach is found (none is unbinned), and
+  // every fluid particle.
+  CHECK(compare_with_brute_force<D>(g, w, f.x, true) > 0);
+  CHECK(compare_with_brute_force<D>(g, f, f.x, true) > nf);
+  // Binned wall queries (in the grid's margin cells too): every fluid particle within reach.
+  const VecArray<D> wall_queries(w.x.begin(), w.x.begin() + w.index.binned);
+  CHECK(compare_with_brute_force<D>(g, f, wall_queries, true) > 0);
+}
+TEST_CASE_TEMPLATE_APPLY(walls, Dims);
+
+TEST_CASE("cell grid geometry: cover and cell numbering x fastest") {
+  CellGrid<3> g;
+  g.cover(Vec<3>(0, 0, 0), Vec<3>(1, 2, 3), 0.5);
+  CHECK(g.origin()[0] == -0.5);
+  CHECK(g.origin()[2] == -0.5);
+  // Extent 1 + 2 cells = 2 m -> 4 cells, + 1: 5 along x; 7 along y; 9 along z.
+  CHECK(g.dims()[0] == 5);
+  CHECK(g.dims()[1] == 7);
+  CHECK(g.dims()[2] == 9);
+  CHECK(g.cell_count() == 5u * 7u * 9u);
+  CHECK(g.cell_of(Vec<3>(-0.4, -0.4, -0.4)) == 0);
+  CHECK(g.cell_of(Vec<3>(0.1, -0.4, -0.4)) == 1);
+  CHECK(g.cell_of(Vec<3>(-0.4, 0.1, -0.4)) == 5);
+  CHECK(g.cell_of(Vec<3>(-0.4, -0.4, 0.1)) == 35);
+  CHECK(g.inside(Vec<3>(-0.5, -0.5, -0.5)));
+  CHECK_FALSE(g.inside(Vec<3>(-0.5000001, 0, 0)));
+  CHECK_FALSE(g.inside(Vec<3>(0, 0, -0.5 + 9 * 0.5)));
+  CHECK(g.inside(Vec<3>(0, 0, -0.5 + 9 * 0.5 - 1e-9)));
+}
