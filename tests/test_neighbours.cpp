@@ -10,6 +10,8 @@
 #include <vector>
 
 #include <doctest/doctest.h>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "core/neighbours/cell_grid.hpp"
 #include "core/particles/particle_set.hpp"
@@ -92,24 +94,38 @@ bool within(const Vec<D>& a, const Vec<D>& b, double r) {
   return (a - b).norm() <= r;
 }
 
-// Indices of `s` within r of q found through the grid's ranges; checks the ranges too.
+// Whether binned particle x lies in one of the 3^D cells around the query's cell.
 template <int D>
-std::vector<std::uint32_t> grid_neighbours(const CellGrid<D>& g, const Sorted<D>& s, const Vec<D>& q, double r,
-                                           std::size_t* candidates = nullptr) {
+bool adjacent_cell(const CellGrid<D>& g, const Vec<D>& q, const Vec<D>& x) {
+  for (int d = 0; d < D; ++d) {
+    const int cq = std::clamp(g.coord(q[d], d), 0, g.dims()[d] - 1);
+    if (std::abs(g.coord(x[d], d) - cq) > 1) return false;
+  }
+  return true;
+}
+
+// Indices of `s` within r of q found through the grid's ranges. Checks the ranges too:
+// inside [0, binned), not overlapping, and holding exactly the binned particles of the
+// 3^D cells around q (so a grid that returned every particle would fail).
+template <int D>
+std::vector<std::uint32_t> grid_neighbours(const CellGrid<D>& g, const Sorted<D>& s, const Vec<D>& q, double r) {
   std::vector<std::uint32_t> out;
   std::vector<char> visited(s.x.size(), 0);
-  std::size_t cand = 0;
+  std::size_t candidates = 0;
   for (const auto& rg : g.ranges(q, s.index)) {
     REQUIRE(rg.begin <= rg.end);
     REQUIRE(rg.end <= s.index.binned);
     for (std::uint32_t j = rg.begin; j < rg.end; ++j) {
-      REQUIRE(visited[j] == 0);  // ranges do not overlap
+      REQUIRE(visited[j] == 0);
       visited[j] = 1;
-      ++cand;
+      ++candidates;
+      REQUIRE(adjacent_cell<D>(g, q, s.x[j]));
       if (within<D>(q, s.x[j], r)) out.push_back(j);
     }
   }
-  if (candidates) *candidates = cand;
+  std::size_t adjacent = 0;
+  for (std::size_t j = 0; j < s.index.binned; ++j) adjacent += adjacent_cell<D>(g, q, s.x[j]) ? 1 : 0;
+  REQUIRE(candidates == adjacent);
   std::sort(out.begin(), out.end());
   return out;
 }
@@ -123,31 +139,62 @@ std::vector<std::uint32_t> brute_neighbours(const Sorted<D>& s, const Vec<D>& q,
   return out;
 }
 
-// For every query: the grid finds exactly the binned particles within the cell size.
-// If `all_reachable`, no unbinned particle may be within reach either (queries inside
-// the covered box). Returns the total number of neighbour pairs (so callers can check
-// the test saw some).
 template <int D>
-std::size_t compare_with_brute_force(const CellGrid<D>& g, const Sorted<D>& s, const VecArray<D>& queries,
-                                     bool all_reachable) {
+std::string describe(const Sorted<D>& s, const Vec<D>& q, double r, const std::vector<std::uint32_t>& from,
+                     const std::vector<std::uint32_t>& minus, const char* what) {
+  std::string out;
+  for (auto j : from)
+    if (!std::binary_search(minus.begin(), minus.end(), j))
+      out += fmt::format(" {} {} at ({}) r/R-1 = {:.3g}{};", what, j,
+                         fmt::join(s.x[j].data(), s.x[j].data() + D, ", "), (q - s.x[j]).norm() / r - 1,
+                         j < s.index.binned ? "" : " (unbinned)");
+  return out;
+}
+
+struct Comparison {
+  std::size_t pairs = 0;      // neighbour pairs found
+  std::size_t tie_pairs = 0;  // brute-force pairs within tie_band of R that the grid missed
+};
+
+// For every query, the particles within R = the cell size found through the grid equal
+// the brute-force set over the binned particles, or over all particles if
+// `all_reachable` (queries inside the covered box: no unbinned particle may be within
+// reach). With tie_band > 0 a pair whose distance is within tie_band R of R may go
+// either way (rounding decides which cell a particle on a face falls in); every other
+// pair must agree.
+template <int D>
+Comparison compare_with_brute_force(const CellGrid<D>& g, const Sorted<D>& s, const VecArray<D>& queries,
+                                    bool all_reachable, double tie_band = 0.0) {
   const double r = g.cell_size();
-  std::size_t pairs = 0, candidates = 0;
+  const std::size_t limit = all_reachable ? s.x.size() : s.index.binned;
+  Comparison c;
   for (std::size_t i = 0; i < queries.size(); ++i) {
     const Vec<D>& q = queries[i];
     REQUIRE(g.inside(q));
-    std::size_t c = 0;
-    const auto found = grid_neighbours<D>(g, s, q, r, &c);
-    const auto expected = brute_neighbours<D>(s, q, r, all_reachable ? s.x.size() : s.index.binned);
+    const auto found = grid_neighbours<D>(g, s, q, r);
+    const auto expected = brute_neighbours<D>(s, q, r, limit);
     CAPTURE(i);
     CAPTURE(q.transpose());
-    CHECK(found == expected);
-    pairs += found.size();
-    candidates += c;
+    if (tie_band == 0.0) {
+      if (found != expected) {
+        const std::string diff = describe<D>(s, q, r, expected, found, "missing") + describe<D>(s, q, r, found, expected, "extra");
+        CAPTURE(diff);
+        CHECK(found == expected);
+      }
+    } else {
+      const auto sure = brute_neighbours<D>(s, q, r * (1.0 - tie_band), limit);
+      const auto maybe = brute_neighbours<D>(s, q, r * (1.0 + tie_band), s.x.size());
+      const std::string missing = describe<D>(s, q, r, sure, found, "missing");
+      const std::string extra = describe<D>(s, q, r, found, maybe, "extra");
+      CAPTURE(missing);
+      CAPTURE(extra);
+      CHECK(missing.empty());
+      CHECK(extra.empty());
+      for (auto j : expected) c.tie_pairs += std::binary_search(found.begin(), found.end(), j) ? 0 : 1;
+    }
+    c.pairs += found.size();
   }
-  // The grid must prune: far fewer candidates than all pairs (a grid returning every
-  // particle as a candidate would pass the set comparison).
-  if (s.x.size() > 500) CHECK(candidates < queries.size() * s.x.size() / 4);
-  return pairs;
+  return c;
 }
 
 template <int D>
@@ -181,7 +228,7 @@ TEST_CASE_TEMPLATE_DEFINE("cell grid equals brute force on random particles", T,
   const Sorted<D> s = sort_and_check<D>(g, x);
   CHECK(s.index.binned == n);
   // Queries: every particle, and random points anywhere in the grid (margin cells included).
-  CHECK(compare_with_brute_force<D>(g, s, s.x, true) > n);
+  CHECK(compare_with_brute_force<D>(g, s, s.x, true).pairs > n);
   Vec<D> glo, ghi;
   for (int d = 0; d < D; ++d) {
     glo[d] = g.origin()[d];
@@ -235,7 +282,8 @@ TEST_CASE_TEMPLATE_DEFINE("cell grid with particles exactly on cell faces", T, f
     CHECK(s.index.binned > 0);
     // Queries: every binned particle (all lie inside the grid); neighbours among binned ones.
     VecArray<D> queries(s.x.begin(), s.x.begin() + s.index.binned);
-    CHECK(compare_with_brute_force<D>(g, s, queries, false) > queries.size());
+    const Comparison all = compare_with_brute_force<D>(g, s, queries, false, 1e-12);
+    CHECK(all.pairs > queries.size());
     // Queries inside the covered box [lo, hi]: every particle within reach is binned.
     VecArray<D> inner;
     for (const auto& q : queries) {
@@ -244,7 +292,11 @@ TEST_CASE_TEMPLATE_DEFINE("cell grid with particles exactly on cell faces", T, f
       if (in) inner.push_back(q);
     }
     REQUIRE(inner.size() > 10);
-    compare_with_brute_force<D>(g, s, inner, true);
+    const Comparison in_box = compare_with_brute_force<D>(g, s, inner, true, 1e-12);
+    CHECK(in_box.pairs > inner.size());
+    if (all.tie_pairs + in_box.tie_pairs > 0)
+      MESSAGE(D, "D, cell ", cell, ": ", all.tie_pairs + in_box.tie_pairs,
+              " pairs at distance R to within rounding not found (allowed: W and grad W vanish there)");
   }
 }
 TEST_CASE_TEMPLATE_APPLY(faces, Dims);
@@ -282,7 +334,7 @@ TEST_CASE_TEMPLATE_DEFINE("cell grid after particles move out of the first bound
   g.cover(lo2, hi2, cell);
   const Sorted<D> s2 = sort_and_check<D>(g, moved);
   CHECK(s2.index.binned == n);
-  CHECK(compare_with_brute_force<D>(g, s2, s2.x, true) > n);
+  CHECK(compare_with_brute_force<D>(g, s2, s2.x, true).pairs > n);
   // The stable ids survive: s2's particles are the moved ones, in a new order.
   std::vector<std::uint32_t> sorted_order = s2.order;
   std::sort(sorted_order.begin(), sorted_order.end());
@@ -333,11 +385,11 @@ TEST_CASE_TEMPLATE_DEFINE("cell grid with a second set (walls) partly outside th
 
   // Fluid queries: every wall particle within reach is found (none is unbinned), and
   // every fluid particle.
-  CHECK(compare_with_brute_force<D>(g, w, f.x, true) > 0);
-  CHECK(compare_with_brute_force<D>(g, f, f.x, true) > nf);
+  CHECK(compare_with_brute_force<D>(g, w, f.x, true).pairs > 0);
+  CHECK(compare_with_brute_force<D>(g, f, f.x, true).pairs > nf);
   // Binned wall queries (in the grid's margin cells too): every fluid particle within reach.
   const VecArray<D> wall_queries(w.x.begin(), w.x.begin() + w.index.binned);
-  CHECK(compare_with_brute_force<D>(g, f, wall_queries, true) > 0);
+  CHECK(compare_with_brute_force<D>(g, f, wall_queries, true).pairs > 0);
 }
 TEST_CASE_TEMPLATE_APPLY(walls, Dims);
 
