@@ -751,6 +751,55 @@ TEST_CASE("--set overrides take effect and are validated like the file") {
   }
 }
 
+TEST_CASE("--set into a scalar value is a scene error, never another exception") {
+  // load_scene throws SceneError on bad input; sph maps any other exception to a run
+  // failure (exit 3) instead of a scene error (exit 2).
+  auto outcome = [](const std::string& text, const std::string& ov) -> std::string {
+    try {
+      const Scene s = load_scene_text(text, "test.yaml", {ov});
+      return "ok:" + s.resolved_text();
+    } catch (const SceneError& e) {
+      return "scene_error:" + std::string(e.what());
+    } catch (const std::exception& e) {
+      return "other:" + std::string(e.what());
+    }
+  };
+  SUBCASE("a parameter of a plugin given by name (viscosity: artificial)") {
+    const std::string text =
+        with_line("  viscosity: {type: artificial, alpha: 0.3}", "  viscosity: artificial");
+    const std::string r = outcome(text, "physics.viscosity.alpha=0.1");
+    CAPTURE(r);
+    // Either it takes effect or it is refused as a scene error.
+    CHECK((r.rfind("scene_error:", 0) == 0 || r.rfind("ok:", 0) == 0));
+    if (r.rfind("ok:", 0) == 0)
+      CHECK(load_scene_text(text, "test.yaml", {"physics.viscosity.alpha=0.1"})
+                .resolved["physics"]["viscosity"]["alpha"]
+                .as<double>() == doctest::Approx(0.1));
+  }
+  SUBCASE("the type of a plugin given by name (kernel: wendland)") {
+    const std::string r = outcome(kScene, "physics.kernel.type=wendland");
+    CAPTURE(r);
+    CHECK((r.rfind("scene_error:", 0) == 0 || r.rfind("ok:", 0) == 0));
+  }
+  SUBCASE("a key below a number") {
+    const std::string r = outcome(kScene, "dx.foo=1");
+    CAPTURE(r);
+    CHECK(r.rfind("scene_error:", 0) == 0);
+  }
+}
+
+TEST_CASE("an empty box is reported at the box, not at the top of the file") {
+  const std::string text = with_line("    max: [1.0, 1.0]", "    max: [1.0, 0.01]");
+  const auto issues = issues_of(text);
+  REQUIRE(issues.size() == 1);
+  CHECK(issues[0].file == "test.yaml");
+  CHECK(issues[0].path == "geometry.tank");
+  CHECK(contains(issues[0].message, "must exceed"));
+  // The tank block spans lines 12-15 ("  tank:" to "    layers: 2").
+  CHECK(issues[0].line >= line_of(text, "  tank:"));
+  CHECK(issues[0].line <= line_of(text, "    layers: 2"));
+}
+
 TEST_CASE("configs/dambreak_box.yaml loads") {
   const std::filesystem::path file = std::filesystem::path(SPH_SOURCE_DIR) / "configs" / "dambreak_box.yaml";
   REQUIRE(std::filesystem::exists(file));

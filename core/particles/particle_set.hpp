@@ -25,6 +25,7 @@ struct ParticleSet {
   std::vector<double> rho;   // density, kg/m^3
   std::vector<double> p;     // pressure, Pa (from the equation of state)
   std::vector<double> c;     // sound speed, m/s (from the equation of state)
+  std::vector<double> p_rho2;  // p / rho^2, Pa m^6/kg^2: once per particle, not per pair
   std::vector<double> m;     // mass, kg
   std::vector<std::uint32_t> id;  // stable particle id (survives reordering)
 
@@ -46,6 +47,7 @@ struct ParticleSet {
     rho.resize(n, 0.0);
     p.resize(n, 0.0);
     c.resize(n, 0.0);
+    p_rho2.resize(n, 0.0);
     m.resize(n, 0.0);
     id.resize(n, 0);
     dvdt.resize(n, Vec<D>::Zero());
@@ -71,6 +73,7 @@ struct ParticleSet {
     gather_field(rho, order);
     gather_field(p, order);
     gather_field(c, order);
+    gather_field(p_rho2, order);
     gather_field(m, order);
     gather_field(id, order);
     gather_field(dvdt, order);
@@ -82,7 +85,7 @@ struct ParticleSet {
   // Bytes held per particle (capacity, all fields): written in docs/performance.md.
   std::size_t bytes_per_particle() const {
     const std::size_t vec = 4 * sizeof(Vec<D>);
-    const std::size_t scal = 6 * sizeof(double) + sizeof(std::uint32_t) + extra.size() * sizeof(double);
+    const std::size_t scal = 7 * sizeof(double) + sizeof(std::uint32_t) + extra.size() * sizeof(double);
     return vec + scal;
   }
 

@@ -35,13 +35,13 @@ void fluid_pass(State<D>& s, const K& k, const V& visc, double eps) {
   const Vec<D>* fr = f.r.data();
   const Vec<D>* fv = f.v.data();
   const double* frho = f.rho.data();
-  const double* fp = f.p.data();
+  const double* fp = f.p_rho2.data();
   const double* fc = f.c.data();
   const double* fm = f.m.data();
   const Vec<D>* wr = w.r.data();
   const Vec<D>* wv = w.v.data();
   const double* wrho = w.rho.data();
-  const double* wp = w.p.data();
+  const double* wp = w.p_rho2.data();
   const double* wc = w.c.data();
   const double* wm = w.m.data();
   double max_mu = 0, max_acc2 = 0;
@@ -50,12 +50,13 @@ void fluid_pass(State<D>& s, const K& k, const V& visc, double eps) {
   for (long i = 0; i < n; ++i) {
     const Vec<D> ri = fr[i], vi = fv[i];
     const double rhoi = frho[i], ci = fc[i];
-    const double pi_term = fp[i] / (rhoi * rhoi);
+    const double pi_term = fp[i];
     double drho = 0, mu_i = 0;
     Vec<D> acc = Vec<D>::Zero(), xs = Vec<D>::Zero();
 
-    // One neighbour b of set (R, V, RHO, P, C, M); kXs: apply XSPH (fluid neighbours only).
-    auto pair = [&]<bool kXs>(const Vec<D>& rb, const Vec<D>& vb, double rhob, double pb, double cb, double mb) {
+    // One neighbour b (position, velocity, density, p/rho^2, sound speed, mass);
+    // kXs: apply XSPH (fluid neighbours only).
+    auto pair = [&]<bool kXs>(const Vec<D>& rb, const Vec<D>& vb, double rhob, double pb_rho2, double cb, double mb) {
       const Vec<D> dr = ri - rb;
       const double r2 = dr.squaredNorm();
       if (r2 >= support2 || r2 == 0.0) return;
@@ -64,10 +65,12 @@ void fluid_pass(State<D>& s, const K& k, const V& visc, double eps) {
       const Vec<D> dv = vi - vb;
       const double vr = dv.dot(dr);
       drho += mb * vr * F;
-      const double pib = visc.pi(vr, r2, 0.5 * (ci + cb), 0.5 * (rhoi + rhob));
-      acc -= (mb * (pi_term + pb / (rhob * rhob) + pib) * F) * dr;
-      mu_i = std::max(mu_i, std::abs(h * vr / (r2 + eta2)));
-      if constexpr (kXs) xs -= (mb * k.w(r) / (0.5 * (rhoi + rhob))) * dv;
+      const double mu = h * vr / (r2 + eta2);
+      const double inv_rho_mean = 2.0 / (rhoi + rhob);
+      const double pib = visc.pi(vr, mu, 0.5 * (ci + cb), inv_rho_mean);
+      acc -= (mb * (pi_term + pb_rho2 + pib) * F) * dr;
+      mu_i = std::max(mu_i, std::abs(mu));
+      if constexpr (kXs) xs -= (mb * k.w(r) * inv_rho_mean) * dv;
     };
 
     const auto fr_ranges = s.grid.ranges(ri, s.fluid_cells);

@@ -105,7 +105,7 @@ SceneIssue issue_at(const std::string& file, const YAML::Node& n, std::string pa
 
 Scene build_scene(const YAML::Node& raw_in, const std::string& label, const std::vector<std::string>& overrides,
                   const Registry& registry) {
-  YAML::Node raw = YAML::Clone(raw_in);
+  YAML::Node raw = raw_in;  // not Clone(): a clone loses the line marks
   if (!raw.IsMap())
     throw SceneError({SceneIssue{label, 1, 1, "", "a scene is a YAML mapping (key: value lines); see configs/"}});
   ValidationContext ctx;

@@ -101,6 +101,8 @@ void Simulation<D>::derive(State<D>& s) {
   model_.boundary->after_update(s);
   model_.eos->apply(s.fluid.rho, s.fluid.p, s.fluid.c);
   model_.eos->apply(s.walls.rho, s.walls.p, s.walls.c);
+  for (ParticleSet<D>* set : {&s.fluid, &s.walls})
+    for (std::size_t i = 0; i < set->size(); ++i) set->p_rho2[i] = set->p[i] / (set->rho[i] * set->rho[i]);
 }
 
 template <int D>

@@ -12,11 +12,11 @@ struct ArtificialViscosity {
   static constexpr const char* kName = "artificial";
   double alpha = 0.3, beta = 0.0, h = 0, eta2 = 0;
 
-  // Pi_ab given v_ab . r_ab, r_ab^2, and the pair means of c and rho.
-  double pi(double vr, double r2, double c_mean, double rho_mean) const {
+  // Pi_ab given v_ab . r_ab, mu_ab (computed once per pair by the loop, which also
+  // needs it for the time step), the pair mean of c and the inverse pair mean of rho.
+  double pi(double vr, double mu, double c_mean, double inv_rho_mean) const {
     if (vr >= 0.0) return 0.0;
-    const double mu = h * vr / (r2 + eta2);
-    return (-alpha * c_mean * mu + beta * mu * mu) / rho_mean;
+    return (-alpha * c_mean * mu + beta * mu * mu) * inv_rho_mean;
   }
 };
 
