@@ -21,9 +21,12 @@ namespace {
 template <class F>
 std::any for_dimension(int dim, F&& f) {
   switch (dim) {
-    case 1: return f(std::integral_constant<int, 1>{});
-    case 2: return f(std::integral_constant<int, 2>{});
-    case 3: return f(std::integral_constant<int, 3>{});
+    case 1:
+      return f(std::integral_constant<int, 1>{});
+    case 2:
+      return f(std::integral_constant<int, 2>{});
+    case 3:
+      return f(std::integral_constant<int, 3>{});
   }
   throw std::logic_error("dimension must be 1, 2 or 3");
 }
@@ -32,8 +35,10 @@ std::any for_dimension(int dim, F&& f) {
 template <class F>
 std::any for_run_dimension(int dim, F&& f) {
   switch (dim) {
-    case 2: return f(std::integral_constant<int, 2>{});
-    case 3: return f(std::integral_constant<int, 3>{});
+    case 2:
+      return f(std::integral_constant<int, 2>{});
+    case 3:
+      return f(std::integral_constant<int, 3>{});
   }
   throw std::logic_error("runs are 2D or 3D");
 }
@@ -109,23 +114,25 @@ void register_filters(Registry& r) {
              return std::any(std::shared_ptr<DensityFilter<d()>>(std::make_shared<NoFilter<d()>>()));
            });
          }});
-  r.add({.slot = "density_filter",
-         .name = "mls",
-         .summary = "first-order moving-least-squares density reinitialisation every N steps (Shepard where singular)",
-         .reference = "Dilts (1999), Colagrossi & Landrini (2003); SEED-SUMMARY (5.6-5.11)",
-         .params = {Field::integer("every", "apply every N steps (the thesis: 20-50, 30 used)").def("30").range(1, 1e9),
-                    Field::real("min_rcond",
-                                "smallest/largest LDLT pivot of the MLS matrix below which a particle falls back to Shepard")
-                        .def("1e-4")
-                        .range(0.0, 1.0),
-                    Field::boolean("include_walls", "sum over wall neighbours too (SPHysics: fluid only)").def("false")},
-         .dimensions = {2, 3},
-         .make = [](const Params& p, const BuildContext& c) {
-           return for_run_dimension(c.dimension, [&](auto d) {
-             return std::any(std::shared_ptr<DensityFilter<d()>>(
-                 std::make_shared<MlsFilter<d()>>(p.integer("every"), p.real("min_rcond"), p.boolean("include_walls"))));
-           });
-         }});
+  r.add(
+      {.slot = "density_filter",
+       .name = "mls",
+       .summary = "first-order moving-least-squares density reinitialisation every N steps (Shepard where singular)",
+       .reference = "Dilts (1999), Colagrossi & Landrini (2003); SEED-SUMMARY (5.6-5.11)",
+       .params = {Field::integer("every", "apply every N steps (the thesis: 20-50, 30 used)").def("30").range(1, 1e9),
+                  Field::real(
+                      "min_rcond",
+                      "smallest/largest LDLT pivot of the MLS matrix below which a particle falls back to Shepard")
+                      .def("1e-4")
+                      .range(0.0, 1.0),
+                  Field::boolean("include_walls", "sum over wall neighbours too (SPHysics: fluid only)").def("false")},
+       .dimensions = {2, 3},
+       .make = [](const Params& p, const BuildContext& c) {
+         return for_run_dimension(c.dimension, [&](auto d) {
+           return std::any(std::shared_ptr<DensityFilter<d()>>(
+               std::make_shared<MlsFilter<d()>>(p.integer("every"), p.real("min_rcond"), p.boolean("include_walls"))));
+         });
+       }});
 }
 
 void register_boundaries(Registry& r) {
@@ -141,8 +148,8 @@ void register_boundaries(Registry& r) {
          .dimensions = {2, 3},
          .make = [](const Params& p, const BuildContext& c) {
            return for_run_dimension(c.dimension, [&](auto d) {
-             return std::any(std::shared_ptr<BoundaryModel<d()>>(
-                 std::make_shared<DynamicBoundary<d()>>(p.boolean("clamp_density_to_rho0"), p.integer("density_every"))));
+             return std::any(std::shared_ptr<BoundaryModel<d()>>(std::make_shared<DynamicBoundary<d()>>(
+                 p.boolean("clamp_density_to_rho0"), p.integer("density_every"))));
            });
          }});
 }

@@ -23,8 +23,10 @@ TEST_CASE("box dam break: front against SPHysics, walls hold") {
   double arrival = -1, prev_t = 0, prev_front = sim.measure().front;
   std::size_t crossings = 0;
   while (sim.state().t < 0.8) {
-    if (next_sample < 3) sim.run_until(sample_t[next_sample]);
-    else sim.advance();
+    if (next_sample < 3)
+      sim.run_until(sample_t[next_sample]);
+    else
+      sim.advance();
     const auto& s = sim.state();
     for (std::size_t i = 0; i < s.fluid.size(); ++i) {
       const auto& x = s.fluid.r[i];
@@ -33,8 +35,8 @@ TEST_CASE("box dam break: front against SPHysics, walls hold") {
     const double front = sim.measure().front;
     if (next_sample < 3 && std::abs(s.t - sample_t[next_sample]) < 1e-9) {
       const double err = (front - sphysics[next_sample]) / sphysics[next_sample];
-      MESSAGE("t = " << s.t << " s: front " << front << " m, SPHysics " << sphysics[next_sample] << " m ("
-                     << 100 * err << "%)");
+      MESSAGE("t = " << s.t << " s: front " << front << " m, SPHysics " << sphysics[next_sample] << " m (" << 100 * err
+                     << "%)");
       CHECK(std::abs(err) < 0.05);
       ++next_sample;
     }

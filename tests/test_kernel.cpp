@@ -21,9 +21,12 @@ namespace {
 // Measure of the sphere of radius r in D dimensions: 2, 2 pi r, 4 pi r^2.
 template <int D>
 double surface(double r) {
-  if constexpr (D == 1) return 2.0;
-  else if constexpr (D == 2) return 2.0 * std::numbers::pi * r;
-  else return 4.0 * std::numbers::pi * r * r;
+  if constexpr (D == 1)
+    return 2.0;
+  else if constexpr (D == 2)
+    return 2.0 * std::numbers::pi * r;
+  else
+    return 4.0 * std::numbers::pi * r * r;
 }
 
 // Composite 5-point Gauss-Legendre quadrature of f over [a, b] with `panels` panels.

@@ -145,9 +145,8 @@ std::string describe(const Sorted<D>& s, const Vec<D>& q, double r, const std::v
   std::string out;
   for (auto j : from)
     if (!std::binary_search(minus.begin(), minus.end(), j))
-      out += fmt::format(" {} {} at ({}) r/R-1 = {:.3g}{};", what, j,
-                         fmt::join(s.x[j].data(), s.x[j].data() + D, ", "), (q - s.x[j]).norm() / r - 1,
-                         j < s.index.binned ? "" : " (unbinned)");
+      out += fmt::format(" {} {} at ({}) r/R-1 = {:.3g}{};", what, j, fmt::join(s.x[j].data(), s.x[j].data() + D, ", "),
+                         (q - s.x[j]).norm() / r - 1, j < s.index.binned ? "" : " (unbinned)");
   return out;
 }
 
@@ -177,7 +176,8 @@ Comparison compare_with_brute_force(const CellGrid<D>& g, const Sorted<D>& s, co
     CAPTURE(q.transpose());
     if (tie_band == 0.0) {
       if (found != expected) {
-        const std::string diff = describe<D>(s, q, r, expected, found, "missing") + describe<D>(s, q, r, found, expected, "extra");
+        const std::string diff =
+            describe<D>(s, q, r, expected, found, "missing") + describe<D>(s, q, r, found, expected, "extra");
         CAPTURE(diff);
         CHECK(found == expected);
       }
@@ -270,8 +270,7 @@ TEST_CASE_TEMPLATE_DEFINE("cell grid with particles exactly on cell faces", T, f
     // Points on one face only (one coordinate on a face, the others random).
     for (int i = 0; i < 300; ++i) {
       Vec<D> p;
-      for (int d = 0; d < D; ++d)
-        p[d] = std::uniform_real_distribution<double>(o[d], o[d] + dims[d] * cell)(rng);
+      for (int d = 0; d < D; ++d) p[d] = std::uniform_real_distribution<double>(o[d], o[d] + dims[d] * cell)(rng);
       const int axis = i % D;
       p[axis] = o[axis] + std::uniform_int_distribution<int>(0, dims[axis])(rng) * cell;
       x.push_back(p);

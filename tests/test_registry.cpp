@@ -142,8 +142,10 @@ void check_product(const std::string& slot, const std::string& name, const std::
       REQUIRE(t != nullptr);
       REQUIRE(*t != nullptr);
       const TimeStepChoice ch = (*t)->next(s);  // no forces yet: the acoustic bound
-      if (name == "fixed") CHECK(ch.dt == doctest::Approx(1.0e-4));
-      else CHECK(ch.dt == doctest::Approx(0.2 * c.h / c.c0));
+      if (name == "fixed")
+        CHECK(ch.dt == doctest::Approx(1.0e-4));
+      else
+        CHECK(ch.dt == doctest::Approx(0.2 * c.h / c.c0));
       return;
     }
   }
@@ -217,7 +219,9 @@ std::vector<SceneIssue> issues_of(const std::string& text, const std::vector<std
   return {};
 }
 
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+bool contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
 
 }  // namespace
 
@@ -284,10 +288,17 @@ TEST_CASE("every plugin builds from its defaults in every dimension it declares"
         REQUIRE_NOTHROW(made = e.make(Params(resolved), bc));
         REQUIRE(made.has_value());
         switch (dim) {
-          case 1: check_product<1>(slot, name, made, bc); break;
-          case 2: check_product<2>(slot, name, made, bc); break;
-          case 3: check_product<3>(slot, name, made, bc); break;
-          default: FAIL("dimension ", dim);
+          case 1:
+            check_product<1>(slot, name, made, bc);
+            break;
+          case 2:
+            check_product<2>(slot, name, made, bc);
+            break;
+          case 3:
+            check_product<3>(slot, name, made, bc);
+            break;
+          default:
+            FAIL("dimension ", dim);
         }
         // Registry::build gives the same through the typed interface.
         if (slot == "kernel" && dim == 2) CHECK_NOTHROW(reg.build<Kernel<2>>(slot, resolved, bc));
@@ -334,11 +345,11 @@ TEST_CASE("edit_distance is the Levenshtein distance") {
   CHECK(edit_distance("kitten", "sitting") == 3);
   CHECK(edit_distance("sitting", "kitten") == 3);
   CHECK(edit_distance("flaw", "lawn") == 2);
-  CHECK(edit_distance("wendlnd", "wendland") == 1);  // a deletion
+  CHECK(edit_distance("wendlnd", "wendland") == 1);    // a deletion
   CHECK(edit_distance("wendlanda", "wendland") == 1);  // an insertion
-  CHECK(edit_distance("wemdland", "wendland") == 1);  // a substitution
-  CHECK(edit_distance("ab", "ba") == 2);              // no transpositions
-  CHECK(edit_distance("A", "a") == 1);                // case-sensitive
+  CHECK(edit_distance("wemdland", "wendland") == 1);   // a substitution
+  CHECK(edit_distance("ab", "ba") == 2);               // no transpositions
+  CHECK(edit_distance("A", "a") == 1);                 // case-sensitive
   CHECK(edit_distance("intention", "execution") == 5);
 }
 
@@ -350,8 +361,8 @@ TEST_CASE("closest_match suggests only plausible typos") {
   CHECK(closest_match("xyz", kernels) == "");
   CHECK(closest_match("wendland", {}) == "");
   // Threshold max(2, |word| / 3): 2 edits for short words, more for long ones.
-  CHECK(closest_match("ab", {"xy"}) == "xy");    // distance 2 <= 2
-  CHECK(closest_match("abc", {"xyz"}) == "");     // distance 3 > 2
+  CHECK(closest_match("ab", {"xy"}) == "xy");                                // distance 2 <= 2
+  CHECK(closest_match("abc", {"xyz"}) == "");                                // distance 3 > 2
   CHECK(closest_match("abcdefghijkl", {"abcdefghwxyz"}) == "abcdefghwxyz");  // 4 <= 12/3
   CHECK(closest_match("abcdefghijkl", {"abcdefgvwxyz"}) == "");              // 5 > 4
   // The closest wins; ties go to the first.
@@ -397,7 +408,7 @@ TEST_CASE("the test scene is valid and resolved with every default") {
   CHECK(r["output"]["series_interval"].as<double>() == doctest::Approx(0.005));
   CHECK(r["output"]["frames"].as<bool>());
   CHECK(r["output"]["fields"].size() == 4);
-  CHECK(r["fluid"]["c0_resolved"].as<double>() == doctest::Approx(44.3));
+  CHECK(r["fluid"]["c0"].as<double>() == doctest::Approx(44.3));
   CHECK(r["geometry"]["fluid_blocks"][0]["velocity"].size() == 2);
   CHECK(r["domain"]["min"].size() == 2);
   // The resolved text is YAML that parses back to the same values.
@@ -461,13 +472,18 @@ TEST_CASE("a misspelled plugin name is located and a correction suggested") {
     CHECK(contains(issues[0].message, "predictor_corrector"));
     CHECK_FALSE(contains(issues[0].message, "did you mean"));
   }
-  SUBCASE("a plugin block without a type") {
-    const std::string text = with_line("  boundary: {type: dbc}", "  boundary: {clamp_density_to_rho0: true}");
-    const auto issues = issues_of(text);
+  SUBCASE("a plugin block without a type takes the slot's default plugin") {
+    const std::string text = with_line("  boundary: {type: dbc}", "  boundary: {clamp_density_to_rho0: false}");
+    const Scene s = load_scene_text(text, "test.yaml");
+    CHECK(s.resolved["physics"]["boundary"]["type"].as<std::string>() == "dbc");
+    CHECK_FALSE(s.resolved["physics"]["boundary"]["clamp_density_to_rho0"].as<bool>());
+    // ... and its parameters are still checked against that plugin's schema.
+    const std::string bad = with_line("  boundary: {type: dbc}", "  boundary: {clamp_density: true}");
+    const auto issues = issues_of(bad);
     REQUIRE(issues.size() == 1);
-    CHECK(issues[0].path == "physics.boundary.type");
-    CHECK(issues[0].line == line_of(text, "clamp_density"));
-    CHECK(contains(issues[0].message, "dbc"));
+    CHECK(issues[0].path == "physics.boundary.clamp_density");
+    CHECK(issues[0].line == line_of(bad, "clamp_density"));
+    CHECK(contains(issues[0].message, "clamp_density_to_rho0"));
   }
 }
 
@@ -541,7 +557,8 @@ TEST_CASE("a value of the wrong type is reported") {
     CHECK(contains(issues[0].message, "did you mean 'bcc'"));
   }
   SUBCASE("a boolean") {
-    const std::string text = with_line("  boundary: {type: dbc}", "  boundary: {type: dbc, clamp_density_to_rho0: maybe}");
+    const std::string text =
+        with_line("  boundary: {type: dbc}", "  boundary: {type: dbc, clamp_density_to_rho0: maybe}");
     const auto issues = issues_of(text);
     REQUIRE(issues.size() == 1);
     CHECK(issues[0].path == "physics.boundary.clamp_density_to_rho0");
@@ -566,7 +583,8 @@ TEST_CASE("an out-of-range value is reported with the allowed range") {
     CHECK(issues[0].path == "dx");
   }
   SUBCASE("cfl 1.5") {
-    const std::string text = with_line("time_step: {type: variable, cfl: 0.2}", "time_step: {type: variable, cfl: 1.5}");
+    const std::string text =
+        with_line("time_step: {type: variable, cfl: 0.2}", "time_step: {type: variable, cfl: 1.5}");
     const auto issues = issues_of(text);
     REQUIRE(issues.size() == 1);
     CHECK(issues[0].line == line_of(text, "cfl: 1.5"));
@@ -575,9 +593,8 @@ TEST_CASE("an out-of-range value is reported with the allowed range") {
     CHECK(contains(issues[0].message, "(0, 1]"));
   }
   SUBCASE("cfl 1 is allowed (inclusive upper bound)") {
-    const Scene s =
-        load_scene_text(with_line("time_step: {type: variable, cfl: 0.2}", "time_step: {type: variable, cfl: 1}"),
-                        "test.yaml");
+    const Scene s = load_scene_text(
+        with_line("time_step: {type: variable, cfl: 0.2}", "time_step: {type: variable, cfl: 1}"), "test.yaml");
     CHECK(s.resolved["time_step"]["cfl"].as<double>() == 1.0);
   }
   SUBCASE("a wrong schema version") {
@@ -671,12 +688,15 @@ TEST_CASE("a plugin that does not support the dimension is rejected") {
   CHECK(issues.empty());
 
   // Scenes are 2D or 3D: any built-in plugin missing one of those must be refused by a scene.
-  const std::map<std::string, std::string> scene_path = {
-      {"kernel", "physics.kernel"},       {"eos", "physics.eos"},
-      {"density", "physics.density"},     {"viscosity", "physics.viscosity"},
-      {"density_filter", "physics.density_filter"}, {"boundary", "physics.boundary"},
-      {"xsph", "physics.xsph"},           {"integrator", "integrator"},
-      {"time_step", "time_step"}};
+  const std::map<std::string, std::string> scene_path = {{"kernel", "physics.kernel"},
+                                                         {"eos", "physics.eos"},
+                                                         {"density", "physics.density"},
+                                                         {"viscosity", "physics.viscosity"},
+                                                         {"density_filter", "physics.density_filter"},
+                                                         {"boundary", "physics.boundary"},
+                                                         {"xsph", "physics.xsph"},
+                                                         {"integrator", "integrator"},
+                                                         {"time_step", "time_step"}};
   int unsupported = 0;
   for (const auto& slot : reg.slots())
     for (const auto& name : reg.names(slot))
@@ -765,8 +785,7 @@ TEST_CASE("--set into a scalar value is a scene error, never another exception")
     }
   };
   SUBCASE("a parameter of a plugin given by name (viscosity: artificial)") {
-    const std::string text =
-        with_line("  viscosity: {type: artificial, alpha: 0.3}", "  viscosity: artificial");
+    const std::string text = with_line("  viscosity: {type: artificial, alpha: 0.3}", "  viscosity: artificial");
     const std::string r = outcome(text, "physics.viscosity.alpha=0.1");
     CAPTURE(r);
     // Either it takes effect or it is refused as a scene error.

@@ -3,9 +3,9 @@
 
 #include <iostream>
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include "core/config/errors.hpp"
 #include "core/registry/registry.hpp"
@@ -84,11 +84,12 @@ int main(int argc, char** argv) {
     const int code = sph::run_scene(scene, opt);
     const std::string dir = out_dir.empty() ? scene.output_directory : out_dir;
     if (code == sph::kExitOk || code == sph::kExitRuntimeFailure) {
-      fmt::print("\nResults in {}/\n  summary.json        run summary (status, steps, particle-steps/s, provenance)\n"
-                 "  series.csv          time series: energies, front, mean pressures, particles out\n"
-                 "  particles.pvd       open in ParaView (File > Open), frames in frames/*.vtu\n"
-                 "  scene.resolved.yaml the scene with every default filled in\n  run.log             the log\n",
-                 dir);
+      fmt::print(
+          "\nResults in {}/\n  summary.json        run summary (status, steps, particle-steps/s, provenance)\n"
+          "  series.csv          time series: energies, front, mean pressures, particles out\n"
+          "  particles.pvd       open in ParaView (File > Open), frames in frames/*.vtu\n"
+          "  scene.resolved.yaml the scene with every default filled in\n  run.log             the log\n",
+          dir);
     }
     return code;
   } catch (const sph::SceneError& e) {

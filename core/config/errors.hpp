@@ -9,18 +9,18 @@ namespace sph {
 // Exit codes, distinct so scripts and sweeps can tell input errors from run failures.
 enum ExitCode : int {
   kExitOk = 0,
-  kExitUsage = 1,          // command-line misuse (CLI11)
-  kExitSceneError = 2,     // the scene file is wrong: nothing was run
-  kExitRuntimeFailure = 3, // the simulation failed while running; work so far is kept
-  kExitIoError = 4,        // output could not be written
+  kExitUsage = 1,           // command-line misuse (CLI11)
+  kExitSceneError = 2,      // the scene file is wrong: nothing was run
+  kExitRuntimeFailure = 3,  // the simulation failed while running; work so far is kept
+  kExitIoError = 4,         // output could not be written
 };
 
 // One problem in a scene, located in its file.
 struct SceneIssue {
-  std::string file;   // scene file, or "--set" for a command-line override
-  int line = 0;       // 1-based; 0 when unknown
-  int column = 0;     // 1-based; 0 when unknown
-  std::string path;   // key path, e.g. physics.viscosity.alpha
+  std::string file;  // scene file, or "--set" for a command-line override
+  int line = 0;      // 1-based; 0 when unknown
+  int column = 0;    // 1-based; 0 when unknown
+  std::string path;  // key path, e.g. physics.viscosity.alpha
   std::string message;
 
   std::string format() const;
@@ -28,17 +28,17 @@ struct SceneIssue {
 
 // A scene that cannot be run. Carries every problem found, not just the first.
 class SceneError : public std::runtime_error {
-public:
+ public:
   explicit SceneError(std::vector<SceneIssue> issues);
   const std::vector<SceneIssue>& issues() const { return issues_; }
 
-private:
+ private:
   std::vector<SceneIssue> issues_;
 };
 
 // The simulation cannot go on (NaN, lost particles, ...). Output written so far is kept.
 class RuntimeFailure : public std::runtime_error {
-public:
+ public:
   using std::runtime_error::runtime_error;
 };
 

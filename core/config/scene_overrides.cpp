@@ -43,6 +43,44 @@ std::vector<Step> parse_path(const std::string& path, const std::string& whole) 
   return steps;
 }
 
+void set_path(YAML::Node& root, const std::vector<Step>& steps, const YAML::Node& value, const std::string& path) {
+  YAML::Node cur;
+  cur.reset(root);
+  for (std::size_t s = 0; s + 1 < steps.size(); ++s) {
+    YAML::Node next;
+    if (steps[s].index >= 0) {
+      if (!cur.IsSequence() || steps[s].index >= static_cast<long>(cur.size()))
+        throw SceneError({SceneIssue{"--set", 0, 0, path, fmt::format("no list element [{}] here", steps[s].index)}});
+      next.reset(cur[static_cast<std::size_t>(steps[s].index)]);
+    } else {
+      if (!cur[steps[s].key].IsDefined() || cur[steps[s].key].IsNull()) {
+        cur[steps[s].key] = YAML::Node(YAML::NodeType::Map);
+      } else if (cur[steps[s].key].IsScalar()) {
+        // `kernel: wendland` and --set physics.kernel.x=...: the plugin name becomes {type: NAME}.
+        YAML::Node block(YAML::NodeType::Map);
+        block["type"] = cur[steps[s].key].Scalar();
+        cur[steps[s].key] = block;
+      }
+      next.reset(cur[steps[s].key]);
+    }
+    cur.reset(next);
+  }
+  const Step& last = steps.back();
+  if (last.index >= 0) {
+    if (!cur.IsSequence() || last.index >= static_cast<long>(cur.size()))
+      throw SceneError({SceneIssue{"--set", 0, 0, path, fmt::format("no list element [{}] here", last.index)}});
+    cur[static_cast<std::size_t>(last.index)] = value;
+  } else if (cur[last.key].IsMap() && value.IsScalar() && last.key != "type") {
+    // `--set physics.kernel=cubic` replaces a plugin block by {type: cubic}: the old
+    // block's parameters belong to the old plugin.
+    YAML::Node block = YAML::Node(YAML::NodeType::Map);
+    block["type"] = value;
+    cur[last.key] = block;
+  } else {
+    cur[last.key] = value;
+  }
+}
+
 }  // namespace
 
 std::set<std::string> apply_overrides(YAML::Node& root, const std::vector<std::string>& overrides) {
@@ -59,33 +97,10 @@ std::set<std::string> apply_overrides(YAML::Node& root, const std::vector<std::s
       throw SceneError({SceneIssue{"--set", 0, 0, path, fmt::format("value is not valid YAML: {}", e.msg)}});
     }
     const auto steps = parse_path(path, o);
-    YAML::Node cur;
-    cur.reset(root);
-    for (std::size_t s = 0; s + 1 < steps.size(); ++s) {
-      YAML::Node next;
-      if (steps[s].index >= 0) {
-        if (!cur.IsSequence() || steps[s].index >= static_cast<long>(cur.size()))
-          throw SceneError({SceneIssue{"--set", 0, 0, path, fmt::format("no list element [{}] here", steps[s].index)}});
-        next.reset(cur[static_cast<std::size_t>(steps[s].index)]);
-      } else {
-        if (!cur[steps[s].key].IsDefined() || cur[steps[s].key].IsNull()) cur[steps[s].key] = YAML::Node(YAML::NodeType::Map);
-        next.reset(cur[steps[s].key]);
-      }
-      cur.reset(next);
-    }
-    const Step& last = steps.back();
-    if (last.index >= 0) {
-      if (!cur.IsSequence() || last.index >= static_cast<long>(cur.size()))
-        throw SceneError({SceneIssue{"--set", 0, 0, path, fmt::format("no list element [{}] here", last.index)}});
-      cur[static_cast<std::size_t>(last.index)] = value;
-    } else if (cur[last.key].IsMap() && value.IsScalar() && last.key != "type") {
-      // `--set physics.kernel=cubic` replaces a plugin block by {type: cubic}: the old
-      // block's parameters belong to the old plugin.
-      YAML::Node block = YAML::Node(YAML::NodeType::Map);
-      block["type"] = value;
-      cur[last.key] = block;
-    } else {
-      cur[last.key] = value;
+    try {
+      set_path(root, steps, value, path);
+    } catch (const YAML::Exception& e) {
+      throw SceneError({SceneIssue{"--set", 0, 0, path, fmt::format("cannot set '{}' here: {}", path, e.msg)}});
     }
     std::string norm;
     for (const auto& st : steps)

@@ -22,14 +22,14 @@ struct Field {
   std::string key;
   FieldKind kind = FieldKind::Real;
   std::string doc;
-  std::string unit;                      // SI unit, "" when dimensionless
-  std::optional<std::string> fallback;   // default as YAML text; none and !required -> optional
+  std::string unit;                     // SI unit, "" when dimensionless
+  std::optional<std::string> fallback;  // default as YAML text; none and !required -> optional
   bool required = false;
-  std::optional<double> min, max;        // inclusive unless the *_exclusive flag says otherwise
+  std::optional<double> min, max;  // inclusive unless the *_exclusive flag says otherwise
   bool min_exclusive = false, max_exclusive = false;
-  std::vector<std::string> choices;      // allowed strings (String)
-  std::vector<Field> children;           // Map: keys; List: the element schema
-  std::string slot;                      // Slot: registry slot name
+  std::vector<std::string> choices;  // allowed strings (String)
+  std::vector<Field> children;       // Map: keys; List: the element schema
+  std::string slot;                  // Slot: registry slot name
 
   // Builders, so schemas read like tables.
   static Field real(std::string key, std::string doc, std::string unit = "");
@@ -41,10 +41,24 @@ struct Field {
   static Field list(std::string key, std::string doc, Field element);
   static Field plugin(std::string key, std::string slot, std::string doc, std::string fallback);
 
-  Field&& def(std::string yaml_text) && { fallback = std::move(yaml_text); return std::move(*this); }
-  Field&& req() && { required = true; return std::move(*this); }
-  Field&& range(std::optional<double> lo, std::optional<double> hi) && { min = lo; max = hi; return std::move(*this); }
-  Field&& positive() && { min = 0.0; min_exclusive = true; return std::move(*this); }
+  Field&& def(std::string yaml_text) && {
+    fallback = std::move(yaml_text);
+    return std::move(*this);
+  }
+  Field&& req() && {
+    required = true;
+    return std::move(*this);
+  }
+  Field&& range(std::optional<double> lo, std::optional<double> hi) && {
+    min = lo;
+    max = hi;
+    return std::move(*this);
+  }
+  Field&& positive() && {
+    min = 0.0;
+    min_exclusive = true;
+    return std::move(*this);
+  }
 
   std::string kind_name() const;
   std::string range_text() const;  // "[0, 1]", "(0, inf)", "" when unbounded

@@ -19,7 +19,10 @@ std::string SceneIssue::format() const {
 
 static std::string join_issues(const std::vector<SceneIssue>& issues) {
   std::string s;
-  for (const auto& i : issues) s += (s.empty() ? "" : "\n") + i.format();
+  for (const auto& i : issues) {
+    if (!s.empty()) s += '\n';
+    s += i.format();
+  }
   return s;
 }
 
@@ -79,14 +82,22 @@ Field Field::plugin(std::string key, std::string slot, std::string doc, std::str
 
 std::string Field::kind_name() const {
   switch (kind) {
-    case FieldKind::Real: return "real";
-    case FieldKind::Integer: return "integer";
-    case FieldKind::Boolean: return "boolean";
-    case FieldKind::String: return "string";
-    case FieldKind::Vector: return "vector";
-    case FieldKind::Map: return "map";
-    case FieldKind::List: return "list";
-    case FieldKind::Slot: return "plugin";
+    case FieldKind::Real:
+      return "real";
+    case FieldKind::Integer:
+      return "integer";
+    case FieldKind::Boolean:
+      return "boolean";
+    case FieldKind::String:
+      return "string";
+    case FieldKind::Vector:
+      return "vector";
+    case FieldKind::Map:
+      return "map";
+    case FieldKind::List:
+      return "list";
+    case FieldKind::Slot:
+      return "plugin";
   }
   return "?";
 }
@@ -98,8 +109,8 @@ static std::string num(double v) {
 
 std::string Field::range_text() const {
   if (!min && !max) return "";
-  return fmt::format("{}{}, {}{}", min && !min_exclusive ? "[" : "(", min ? num(*min) : "-inf",
-                     max ? num(*max) : "inf", max && !max_exclusive ? "]" : ")");
+  return fmt::format("{}{}, {}{}", min && !min_exclusive ? "[" : "(", min ? num(*min) : "-inf", max ? num(*max) : "inf",
+                     max && !max_exclusive ? "]" : ")");
 }
 
 // ---- validation ---------------------------------------------------------------------
@@ -222,12 +233,15 @@ struct Walker {
         bool ok = true;
         for (std::size_t i = 0; i < n.size(); ++i) {
           auto v = as_number(n[i], mark_of(n, pm), fmt::format("{}[{}]", path, i));
-          if (!v || !check_range(f, *v, n[i], mark_of(n, pm), fmt::format("{}[{}]", path, i))) ok = false;
-          else outv.push_back(scalar_copy(n[i]));
+          if (!v || !check_range(f, *v, n[i], mark_of(n, pm), fmt::format("{}[{}]", path, i)))
+            ok = false;
+          else
+            outv.push_back(scalar_copy(n[i]));
         }
         return ok ? outv : YAML::Node();
       }
-      case FieldKind::Map: return walk_map(n, f.children, path, pm);
+      case FieldKind::Map:
+        return walk_map(n, f.children, path, pm);
       case FieldKind::List: {
         if (!n.IsSequence()) {
           issue(n, pm, path, "expected a list");
@@ -238,7 +252,16 @@ struct Walker {
           outl.push_back(walk(n[i], f.children.at(0), fmt::format("{}[{}]", path, i), mark_of(n, pm)));
         return outl;
       }
-      case FieldKind::Slot: return walk_plugin(n, f.slot, path, pm);
+      case FieldKind::Slot: {
+        if (n.IsMap() && !n["type"].IsDefined() && f.fallback) {
+          // Parameters of the default plugin (e.g. --set physics.eos.gamma=8 with no eos block).
+          YAML::Node with_type(YAML::NodeType::Map);
+          with_type["type"] = *f.fallback;
+          for (const auto& kv : n) with_type[kv.first] = kv.second;
+          return walk_plugin(with_type, f.slot, path, mark_of(n, pm));
+        }
+        return walk_plugin(n, f.slot, path, pm);
+      }
     }
     return {};
   }
@@ -280,8 +303,9 @@ struct Walker {
           if (r.IsDefined()) outm[f.key] = r;
         }
       } else if (f.required) {
-        issue(n, pm, kp, fmt::format("missing required key '{}' ({}{}: {})", f.key, f.kind_name(),
-                                     f.unit.empty() ? "" : ", " + f.unit, f.doc));
+        issue(n, pm, kp,
+              fmt::format("missing required key '{}' ({}{}: {})", f.key, f.kind_name(),
+                          f.unit.empty() ? "" : ", " + f.unit, f.doc));
       }
     }
     return outm;
@@ -319,7 +343,8 @@ struct Walker {
                         join(dims)));
       return {};
     }
-    YAML::Node outp = walk_map(n.IsMap() ? n : YAML::Node(YAML::NodeType::Map), e->params, path, mark_of(n, pm), "type");
+    YAML::Node outp =
+        walk_map(n.IsMap() ? n : YAML::Node(YAML::NodeType::Map), e->params, path, mark_of(n, pm), "type");
     YAML::Node result(YAML::NodeType::Map);
     result["type"] = name;
     for (const auto& kv : outp) result[kv.first] = kv.second;

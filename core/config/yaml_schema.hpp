@@ -16,10 +16,10 @@
 namespace sph {
 
 struct ValidationContext {
-  std::string file;                      // shown in messages
-  const Registry* registry = nullptr;    // for Slot fields
-  int dimension = 2;                     // length of Vector fields; plugin support check
-  std::set<std::string> overridden;      // key paths set from the command line (--set)
+  std::string file;                    // shown in messages
+  const Registry* registry = nullptr;  // for Slot fields
+  int dimension = 2;                   // length of Vector fields; plugin support check
+  std::set<std::string> overridden;    // key paths set from the command line (--set)
 };
 
 // Validates `in` as a mapping with the given keys. Returns the resolved tree, or throws

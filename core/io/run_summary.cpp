@@ -10,13 +10,23 @@ std::string esc(const std::string& s) {
   std::string o;
   for (char c : s) {
     switch (c) {
-      case '"': o += "\\\""; break;
-      case '\\': o += "\\\\"; break;
-      case '\n': o += "\\n"; break;
-      case '\t': o += "\\t"; break;
+      case '"':
+        o += "\\\"";
+        break;
+      case '\\':
+        o += "\\\\";
+        break;
+      case '\n':
+        o += "\\n";
+        break;
+      case '\t':
+        o += "\\t";
+        break;
       default:
-        if (static_cast<unsigned char>(c) < 0x20) o += fmt::format("\\u{:04x}", static_cast<int>(c));
-        else o += c;
+        if (static_cast<unsigned char>(c) < 0x20)
+          o += fmt::format("\\u{:04x}", static_cast<int>(c));
+        else
+          o += c;
     }
   }
   return o;
@@ -24,9 +34,15 @@ std::string esc(const std::string& s) {
 
 }  // namespace
 
-std::string git_commit() { return SPH_GIT_COMMIT; }
-std::string compiler() { return SPH_COMPILER; }
-std::string compile_flags() { return SPH_CXX_FLAGS; }
+std::string git_commit() {
+  return SPH_GIT_COMMIT;
+}
+std::string compiler() {
+  return SPH_COMPILER;
+}
+std::string compile_flags() {
+  return SPH_CXX_FLAGS;
+}
 
 std::string fnv1a_hex(const std::string& text) {
   std::uint64_t h = 1469598103934665603ull;

@@ -13,7 +13,7 @@ struct RunSummary {
   std::string message;                             // failure cause, if any
   int exit_code = 0;
   int dimension = 2;
-  double end_time = 0, t = 0;                      // s
+  double end_time = 0, t = 0;  // s
   long steps = 0;
   std::size_t fluid_particles = 0, wall_particles = 0, particles_out = 0;
   double wall_seconds = 0;

@@ -42,15 +42,18 @@ void write_vtu(const std::filesystem::path& path, const Frame& frame) {
   xml += "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n";
   xml += fmt::format("<UnstructuredGrid>\n<Piece NumberOfPoints=\"{}\" NumberOfCells=\"{}\">\n", n, n);
   auto array = [&](const std::string& type, const std::string& name, int comps, const void* data, std::uint64_t bytes) {
-    xml += fmt::format("<DataArray type=\"{}\" Name=\"{}\" NumberOfComponents=\"{}\" format=\"appended\" offset=\"{}\"/>\n",
-                       type, name, comps, offset);
+    xml += fmt::format(
+        "<DataArray type=\"{}\" Name=\"{}\" NumberOfComponents=\"{}\" format=\"appended\" offset=\"{}\"/>\n", type,
+        name, comps, offset);
     blocks.push_back({data, bytes});
     offset += sizeof(std::uint64_t) + bytes;
   };
   xml += "<PointData>\n";
   for (const auto& f : frame.fields) {
-    if (f.is_int) array("Int32", f.name, f.components, f.i32.data(), f.i32.size() * sizeof(std::int32_t));
-    else array("Float64", f.name, f.components, f.f64.data(), f.f64.size() * sizeof(double));
+    if (f.is_int)
+      array("Int32", f.name, f.components, f.i32.data(), f.i32.size() * sizeof(std::int32_t));
+    else
+      array("Float64", f.name, f.components, f.f64.data(), f.f64.size() * sizeof(double));
   }
   xml += "</PointData>\n<Points>\n";
   array("Float64", "Points", 3, frame.points.data(), frame.points.size() * sizeof(double));
@@ -78,7 +81,9 @@ void write_vtu(const std::filesystem::path& path, const Frame& frame) {
 
 void PvdIndex::add(double time, const std::string& relative_file) {
   entries_.emplace_back(time, relative_file);
-  std::string xml = "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n<Collection>\n";
+  std::string xml =
+      "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" "
+      "byte_order=\"LittleEndian\">\n<Collection>\n";
   for (const auto& [t, f] : entries_)
     xml += fmt::format("  <DataSet timestep=\"{:.9g}\" group=\"\" part=\"0\" file=\"{}\"/>\n", t, f);
   xml += "</Collection>\n</VTKFile>\n";

@@ -12,14 +12,14 @@ namespace sph::io {
 
 struct FrameField {
   std::string name;
-  int components = 1;            // 1 or 3
-  std::vector<double> f64;       // used when !is_int
-  std::vector<std::int32_t> i32; // used when is_int
+  int components = 1;             // 1 or 3
+  std::vector<double> f64;        // used when !is_int
+  std::vector<std::int32_t> i32;  // used when is_int
   bool is_int = false;
 };
 
 struct Frame {
-  std::vector<double> points;    // 3 per particle
+  std::vector<double> points;  // 3 per particle
   std::vector<FrameField> fields;
   std::size_t count() const { return points.size() / 3; }
 };
@@ -29,12 +29,12 @@ void write_vtu(const std::filesystem::path& path, const Frame& frame);
 
 // The .pvd index; rewritten (atomically) after each frame so it is always valid.
 class PvdIndex {
-public:
+ public:
   explicit PvdIndex(std::filesystem::path path) : path_(std::move(path)) {}
   void add(double time, const std::string& relative_file);
   const std::filesystem::path& path() const { return path_; }
 
-private:
+ private:
   std::filesystem::path path_;
   std::vector<std::pair<double, std::string>> entries_;
 };

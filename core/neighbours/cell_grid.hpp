@@ -18,7 +18,7 @@ namespace sph {
 
 template <int D>
 class CellGrid {
-public:
+ public:
   static constexpr int kRows = D == 1 ? 1 : (D == 2 ? 3 : 9);
   struct Range {
     std::uint32_t begin, end;
@@ -73,8 +73,7 @@ public:
     std::vector<std::uint32_t> cell(n);
     const auto outside = static_cast<std::uint32_t>(ncells_);
 #pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i)
-      cell[i] = inside(x[i]) ? static_cast<std::uint32_t>(cell_of(x[i])) : outside;
+    for (std::size_t i = 0; i < n; ++i) cell[i] = inside(x[i]) ? static_cast<std::uint32_t>(cell_of(x[i])) : outside;
     index.start.assign(ncells_ + 2, 0);
     for (std::size_t i = 0; i < n; ++i) ++index.start[cell[i] + 1];
     for (std::size_t c = 0; c <= ncells_; ++c) index.start[c + 1] += index.start[c];
@@ -94,34 +93,44 @@ public:
     for (int d = 0; d < D; ++d) c[d] = std::clamp(coord(x[d], d), 0, dims_[d] - 1);
     const int x0 = std::max(c[0] - 1, 0), x1 = std::min(c[0] + 1, dims_[0] - 1);
     int k = 0;
-    auto row = [&](std::size_t base) {
-      out[k++] = Range{index.start[base + x0], index.start[base + x1 + 1]};
-    };
+    auto row = [&](std::size_t base) { out[k++] = Range{index.start[base + x0], index.start[base + x1 + 1]}; };
     if constexpr (D == 1) {
       row(0);
     } else if constexpr (D == 2) {
       for (int dz = -1; dz <= 1; ++dz) {
         const int z = c[1] + dz;
-        if (z < 0 || z >= dims_[1]) out[k++] = Range{0, 0};
-        else row(static_cast<std::size_t>(z) * dims_[0]);
+        if (z < 0 || z >= dims_[1])
+          out[k++] = Range{0, 0};
+        else
+          row(static_cast<std::size_t>(z) * dims_[0]);
       }
     } else {
       for (int dz = -1; dz <= 1; ++dz)
         for (int dy = -1; dy <= 1; ++dy) {
           const int z = c[2] + dz, y = c[1] + dy;
-          if (z < 0 || z >= dims_[2] || y < 0 || y >= dims_[1]) out[k++] = Range{0, 0};
-          else row((static_cast<std::size_t>(z) * dims_[1] + y) * dims_[0]);
+          if (z < 0 || z >= dims_[2] || y < 0 || y >= dims_[1])
+            out[k++] = Range{0, 0};
+          else
+            row((static_cast<std::size_t>(z) * dims_[1] + y) * dims_[0]);
         }
     }
     return out;
   }
 
-  double cell_size() const { return cell_; }
-  std::size_t cell_count() const { return ncells_; }
-  const std::array<int, 3>& dims() const { return dims_; }
-  const std::array<double, 3>& origin() const { return origin_; }
+  double cell_size() const {
+    return cell_;
+  }
+  std::size_t cell_count() const {
+    return ncells_;
+  }
+  const std::array<int, 3>& dims() const {
+    return dims_;
+  }
+  const std::array<double, 3>& origin() const {
+    return origin_;
+  }
 
-private:
+ private:
   double cell_ = 1, inv_cell_ = 1;
   std::array<double, 3> origin_{0, 0, 0};
   std::array<int, 3> dims_{1, 1, 1};

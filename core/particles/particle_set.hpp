@@ -20,13 +20,13 @@ using VecArray = std::vector<Vec<D>>;
 template <int D>
 struct ParticleSet {
   // State (SI units).
-  VecArray<D> r;             // position, m
-  VecArray<D> v;             // velocity, m/s
-  std::vector<double> rho;   // density, kg/m^3
-  std::vector<double> p;     // pressure, Pa (from the equation of state)
-  std::vector<double> c;     // sound speed, m/s (from the equation of state)
-  std::vector<double> p_rho2;  // p / rho^2, Pa m^6/kg^2: once per particle, not per pair
-  std::vector<double> m;     // mass, kg
+  VecArray<D> r;                  // position, m
+  VecArray<D> v;                  // velocity, m/s
+  std::vector<double> rho;        // density, kg/m^3
+  std::vector<double> p;          // pressure, Pa (from the equation of state)
+  std::vector<double> c;          // sound speed, m/s (from the equation of state)
+  std::vector<double> p_rho2;     // p / rho^2, Pa m^6/kg^2: once per particle, not per pair
+  std::vector<double> m;          // mass, kg
   std::vector<std::uint32_t> id;  // stable particle id (survives reordering)
 
   // Time derivatives, written by the right-hand side.
@@ -89,7 +89,7 @@ struct ParticleSet {
     return vec + scal;
   }
 
-private:
+ private:
   template <class T>
   static void gather_field(std::vector<T>& f, const std::vector<std::uint32_t>& order) {
     std::vector<T> tmp(order.size());

@@ -85,8 +85,10 @@ void fluid_pass(State<D>& s, const K& k, const V& visc, double eps) {
     acc += g;
     f.drhodt[i] = drho;
     f.dvdt[i] = acc;
-    if constexpr (kXsph) f.drdt[i] = vi + eps * xs;
-    else f.drdt[i] = vi;
+    if constexpr (kXsph)
+      f.drdt[i] = vi + eps * xs;
+    else
+      f.drdt[i] = vi;
     max_mu = std::max(max_mu, mu_i);
     max_acc2 = std::max(max_acc2, acc.squaredNorm());
   }
@@ -126,10 +128,14 @@ void compute_rhs(State<D>& s, const Kernel<D>& kernel, const Viscosity& viscosit
                  bool walls_evolve_density) {
   std::visit(
       [&](const auto& k, const auto& visc) {
-        if (xsph.eps != 0.0) detail::fluid_pass<D, std::decay_t<decltype(k)>, std::decay_t<decltype(visc)>, true>(s, k, visc, xsph.eps);
-        else detail::fluid_pass<D, std::decay_t<decltype(k)>, std::decay_t<decltype(visc)>, false>(s, k, visc, 0.0);
-        if (walls_evolve_density) detail::wall_pass<D>(s, k);
-        else std::fill(s.walls.drhodt.begin(), s.walls.drhodt.end(), 0.0);
+        if (xsph.eps != 0.0)
+          detail::fluid_pass<D, std::decay_t<decltype(k)>, std::decay_t<decltype(visc)>, true>(s, k, visc, xsph.eps);
+        else
+          detail::fluid_pass<D, std::decay_t<decltype(k)>, std::decay_t<decltype(visc)>, false>(s, k, visc, 0.0);
+        if (walls_evolve_density)
+          detail::wall_pass<D>(s, k);
+        else
+          std::fill(s.walls.drhodt.begin(), s.walls.drhodt.end(), 0.0);
       },
       kernel, viscosity);
 }

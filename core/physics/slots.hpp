@@ -13,7 +13,7 @@ namespace sph {
 
 // Pressure and sound speed from density.
 class EquationOfState {
-public:
+ public:
   virtual ~EquationOfState() = default;
   // p[i], c[i] from rho[i] for every i.
   virtual void apply(const std::vector<double>& rho, std::vector<double>& p, std::vector<double>& c) const = 0;
@@ -25,7 +25,7 @@ public:
 // A correction of the fluid density applied every `every()` steps after the step.
 template <int D>
 class DensityFilter {
-public:
+ public:
   virtual ~DensityFilter() = default;
   virtual long every() const = 0;  // 0: never
   virtual void apply(State<D>& s, const Kernel<D>& kernel) = 0;
@@ -36,7 +36,7 @@ public:
 // particles; `after_update` applies its constraints after every integrator update.
 template <int D>
 class BoundaryModel {
-public:
+ public:
   virtual ~BoundaryModel() = default;
   // Whether wall densities evolve in the step now being taken (s.step is the count of
   // completed steps); when false the wall density rate is zero for the whole step.
@@ -47,7 +47,7 @@ public:
 // What an integrator may ask of the simulation.
 template <int D>
 class Stepper {
-public:
+ public:
   virtual ~Stepper() = default;
   virtual void rhs(State<D>& s) = 0;     // fills dvdt, drdt, drhodt for fluid and walls
   virtual void derive(State<D>& s) = 0;  // pressure and sound speed from density, wall constraints
@@ -55,7 +55,7 @@ public:
 
 template <int D>
 class Integrator {
-public:
+ public:
   virtual ~Integrator() = default;
   // Advances s by dt (s.t is advanced by the caller). Derivatives in s at entry are
   // not used: the integrator evaluates what it needs.
@@ -71,7 +71,7 @@ struct TimeStepChoice {
 // Reads the diagnostics of the last right-hand side (State::max_accel, max_mu).
 template <int D>
 class TimeStepControl {
-public:
+ public:
   virtual ~TimeStepControl() = default;
   virtual TimeStepChoice next(const State<D>& s) const = 0;
 };

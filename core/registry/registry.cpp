@@ -7,11 +7,21 @@
 
 namespace sph {
 
-double Params::real(const std::string& key) const { return node_[key].as<double>(); }
-long Params::integer(const std::string& key) const { return node_[key].as<long>(); }
-bool Params::boolean(const std::string& key) const { return node_[key].as<bool>(); }
-std::string Params::string(const std::string& key) const { return node_[key].as<std::string>(); }
-bool Params::has(const std::string& key) const { return node_[key].IsDefined() && !node_[key].IsNull(); }
+double Params::real(const std::string& key) const {
+  return node_[key].as<double>();
+}
+long Params::integer(const std::string& key) const {
+  return node_[key].as<long>();
+}
+bool Params::boolean(const std::string& key) const {
+  return node_[key].as<bool>();
+}
+std::string Params::string(const std::string& key) const {
+  return node_[key].as<std::string>();
+}
+bool Params::has(const std::string& key) const {
+  return node_[key].IsDefined() && !node_[key].IsNull();
+}
 
 bool PluginEntry::supports(int dim) const {
   return std::find(dimensions.begin(), dimensions.end(), dim) != dimensions.end();
@@ -59,6 +69,8 @@ std::vector<std::string> Registry::slots() const {
   return out;
 }
 
-const std::string& Registry::slot_doc(const std::string& slot) const { return slots_.at(slot); }
+const std::string& Registry::slot_doc(const std::string& slot) const {
+  return slots_.at(slot);
+}
 
 }  // namespace sph

@@ -17,7 +17,7 @@ namespace sph {
 
 // Validated parameters of one plugin, defaults filled in (read at construction only).
 class Params {
-public:
+ public:
   Params() = default;
   explicit Params(YAML::Node node) : node_(std::move(node)) {}
   double real(const std::string& key) const;
@@ -27,17 +27,17 @@ public:
   bool has(const std::string& key) const;
   const YAML::Node& node() const { return node_; }
 
-private:
+ private:
   YAML::Node node_;
 };
 
 // Scene-wide constants a plugin may need when it is built (SI units).
 struct BuildContext {
   int dimension = 2;
-  double dx = 0;      // lattice spacing, m
-  double h = 0;       // smoothing length, m
-  double rho0 = 0;    // reference density, kg/m^3
-  double c0 = 0;      // reference speed of sound, m/s
+  double dx = 0;                           // lattice spacing, m
+  double h = 0;                            // smoothing length, m
+  double rho0 = 0;                         // reference density, kg/m^3
+  double c0 = 0;                           // reference speed of sound, m/s
   std::array<double, 3> gravity{0, 0, 0};  // m/s^2
 };
 
@@ -55,14 +55,14 @@ struct PluginEntry {
 };
 
 class Registry {
-public:
+ public:
   void add_slot(std::string slot, std::string doc);
   void add(PluginEntry entry);  // throws std::logic_error on a duplicate or unknown slot
 
   const PluginEntry* find(const std::string& slot, const std::string& name) const;
   const PluginEntry& get(const std::string& slot, const std::string& name) const;
   std::vector<std::string> names(const std::string& slot) const;  // sorted
-  std::vector<std::string> slots() const;                          // sorted
+  std::vector<std::string> slots() const;                         // sorted
   const std::string& slot_doc(const std::string& slot) const;
   bool has_slot(const std::string& slot) const { return slots_.count(slot) != 0; }
 
@@ -72,7 +72,7 @@ public:
     return std::any_cast<T>(e.make(Params(resolved), ctx));
   }
 
-private:
+ private:
   std::map<std::string, std::string> slots_;
   std::map<std::string, std::map<std::string, PluginEntry>> entries_;
 };

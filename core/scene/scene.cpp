@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 
 #include "core/config/errors.hpp"
 #include "core/config/scene_overrides.hpp"
@@ -35,30 +36,34 @@ std::vector<Field> scene_schema(int dim) {
       Field::string("description", "free text"),
       Field::integer("dimension", "2 (x, z) or 3 (x, y, z); gravity along the last axis").req().range(2, 3),
       Field::real("dx", "particle lattice spacing", "m").req().positive(),
-      Field::real("h_over_dx", "smoothing length over dx (SPHysics Case1: 0.92 sqrt(2) = 1.3011)").def("1.3").range(0.5, 4.0),
+      Field::real("h_over_dx", "smoothing length over dx (SPHysics Case1: 0.92 sqrt(2) = 1.3011)")
+          .def("1.3")
+          .range(0.5, 4.0),
       Field::string("lattice", "particle arrangement: cubic, or body-centred (bcc, two particles per cell)",
                     {"cubic", "bcc"})
           .def("cubic"),
-      Field::map("fluid", "fluid properties",
-                 {Field::real("rho0", "reference density", "kg/m^3").def("1000").positive(),
-                  Field::real("c0", "reference speed of sound (give this or c0_coefficient)", "m/s").positive(),
-                  Field::real("c0_coefficient", "c0 = coefficient sqrt(g H) with H = reference_depth").positive(),
-                  Field::real("reference_depth", "H for c0_coefficient (default: tallest fluid block above the floor)", "m")
-                      .positive()})
+      Field::map(
+          "fluid", "fluid properties",
+          {Field::real("rho0", "reference density", "kg/m^3").def("1000").positive(),
+           Field::real("c0", "reference speed of sound (give this or c0_coefficient)", "m/s").positive(),
+           Field::real("c0_coefficient", "c0 = coefficient sqrt(g H) with H = reference_depth").positive(),
+           Field::real("reference_depth", "H for c0_coefficient (default: tallest fluid block above the floor)", "m")
+               .positive()})
           .def("{}"),
       Field::vector("gravity", "gravitational acceleration", "m/s^2").def(vec_text(dim, -9.81)),
       box_field("domain", "particles leaving this box are removed and reported (default: the tank with room above)"),
-      Field::map("geometry", "what is in the scene",
-                 {Field::map("tank", "open-top tank of dynamic boundary particles; min/max are its inner wall rows",
-                             {Field::vector("min", "inner wall rows: floor and left (and front) walls", "m").req(),
-                              Field::vector("max", "inner wall rows: right (and back) walls; top of the walls", "m").req(),
-                              Field::integer("layers", "wall rows (SPHysics DBC: 2)").def("2").range(1, 8)}),
-                  Field::list("fluid_blocks", "boxes filled with fluid particles",
-                              Field::map("block", "a box of fluid",
-                                         {Field::vector("min", "lower corner", "m").req(),
-                                          Field::vector("max", "upper corner", "m").req(),
-                                          Field::vector("velocity", "initial velocity", "m/s").def(vec_text(dim, 0.0))}))
-                      .req()})
+      Field::map(
+          "geometry", "what is in the scene",
+          {Field::map("tank", "open-top tank of dynamic boundary particles; min/max are its inner wall rows",
+                      {Field::vector("min", "inner wall rows: floor and left (and front) walls", "m").req(),
+                       Field::vector("max", "inner wall rows: right (and back) walls; top of the walls", "m").req(),
+                       Field::integer("layers", "wall rows (SPHysics DBC: 2)").def("2").range(1, 8)}),
+           Field::list("fluid_blocks", "boxes filled with fluid particles",
+                       Field::map("block", "a box of fluid",
+                                  {Field::vector("min", "lower corner", "m").req(),
+                                   Field::vector("max", "upper corner", "m").req(),
+                                   Field::vector("velocity", "initial velocity", "m/s").def(vec_text(dim, 0.0))}))
+               .req()})
           .req(),
       Field::map("physics", "the WCSPH model: one plugin per slot (sph plugins lists them)",
                  {Field::plugin("kernel", "kernel", "smoothing kernel", "wendland"),
@@ -92,7 +97,9 @@ std::array<double, 3> vec3(const YAML::Node& n) {
   return a;
 }
 
-Box box_of(const YAML::Node& n) { return Box{vec3(n["min"]), vec3(n["max"])}; }
+Box box_of(const YAML::Node& n) {
+  return Box{vec3(n["min"]), vec3(n["max"])};
+}
 
 SceneIssue issue_at(const std::string& file, const YAML::Node& n, std::string path, std::string msg) {
   SceneIssue i{file, 0, 0, std::move(path), std::move(msg)};
@@ -147,8 +154,8 @@ Scene build_scene(const YAML::Node& raw_in, const std::string& label, const std:
   auto check_box = [&](const Box& b, const std::string& path, const YAML::Node& at) {
     for (int d = 0; d < dim; ++d)
       if (!(b.max[d] > b.min[d]))
-        issues.push_back(issue_at(label, raw_in, path, fmt::format("max[{}] = {} must exceed min[{}] = {}", d, b.max[d], d, b.min[d])));
-    (void)at;
+        issues.push_back(
+            issue_at(label, at, path, fmt::format("max[{}] = {} must exceed min[{}] = {}", d, b.max[d], d, b.min[d])));
   };
   if (s.has_tank) check_box(s.tank, "geometry.tank", raw["geometry"]["tank"]);
   if (s.fluid_blocks.empty())
@@ -167,7 +174,8 @@ Scene build_scene(const YAML::Node& raw_in, const std::string& label, const std:
   } else {
     const double coef = fl["c0_coefficient"] ? fl["c0_coefficient"].as<double>() : 10.0;
     double depth = 0;
-    if (fl["reference_depth"]) depth = fl["reference_depth"].as<double>();
+    if (fl["reference_depth"])
+      depth = fl["reference_depth"].as<double>();
     else
       for (const auto& b : s.fluid_blocks)
         depth = std::max(depth, b.box.max[up] - (s.has_tank ? s.tank.min[up] : b.box.min[up]));
@@ -175,10 +183,12 @@ Scene build_scene(const YAML::Node& raw_in, const std::string& label, const std:
     if (!(s.c0 > 0))
       issues.push_back(issue_at(label, raw["fluid"], "fluid.c0",
                                 "c0 = coefficient sqrt(g H) is not positive (no gravity?): give fluid.c0 in m/s"));
-    s.resolved["fluid"]["c0_coefficient"] = coef;
-    s.resolved["fluid"]["reference_depth"] = depth;
+    // The resolved scene gives c0 itself, so that it runs again as it is.
+    s.resolved["fluid"].remove("c0_coefficient");
+    s.resolved["fluid"].remove("reference_depth");
+    s.resolved["fluid"]["c0"] = s.c0;
+    spdlog::info("c0 = {} sqrt(g {} m) = {:.6g} m/s", coef, depth, s.c0);
   }
-  s.resolved["fluid"]["c0_resolved"] = s.c0;
 
   // Domain: default is the tank (or the fluid) with room above for splashes.
   if (res["domain"]) {
@@ -251,7 +261,8 @@ Scene load_scene(const std::filesystem::path& file, const std::vector<std::strin
                  const Registry& registry) {
   std::ifstream in(file);
   if (!in)
-    throw SceneError({SceneIssue{file.string(), 0, 0, "", "cannot open the scene file (does it exist? is it readable?)"}});
+    throw SceneError(
+        {SceneIssue{file.string(), 0, 0, "", "cannot open the scene file (does it exist? is it readable?)"}});
   std::stringstream ss;
   ss << in.rdbuf();
   return load_scene_text(ss.str(), file.string(), overrides, registry);

@@ -24,23 +24,23 @@ struct FluidBlock {
 };
 
 struct Scene {
-  std::string file;          // as given
+  std::string file;  // as given
   std::string name;
   int dimension = 2;
-  YAML::Node resolved;       // the whole scene, defaults filled in
+  YAML::Node resolved;  // the whole scene, defaults filled in
 
-  double dx = 0;             // lattice spacing, m
-  double h = 0;              // smoothing length, m
-  std::string lattice;       // "cubic" or "bcc"
-  double rho0 = 0, c0 = 0;   // kg/m^3, m/s (c0 resolved from the coefficient if given so)
+  double dx = 0;            // lattice spacing, m
+  double h = 0;             // smoothing length, m
+  std::string lattice;      // "cubic" or "bcc"
+  double rho0 = 0, c0 = 0;  // kg/m^3, m/s (c0 resolved from the coefficient if given so)
   std::array<double, 3> gravity{0, 0, 0};
-  Box domain;                // particles leaving it are removed
+  Box domain;  // particles leaving it are removed
   bool has_tank = false;
-  Box tank;                  // inner wall rows: the wall surface of DBC walls
+  Box tank;  // inner wall rows: the wall surface of DBC walls
   int tank_layers = 2;
   std::vector<FluidBlock> fluid_blocks;
-  double end_time = 0;       // s
-  long max_steps = 0;        // 0: no limit
+  double end_time = 0;  // s
+  long max_steps = 0;   // 0: no limit
 
   double output_interval = 0;  // s, between VTK frames
   double series_interval = 0;  // s, between rows of series.csv

@@ -160,8 +160,8 @@ void Simulation<D>::check_health() const {
       throw RuntimeFailure(fmt::format("NaN or Inf in particle {} at ({}) at t = {:.6f} s (step {})", f.id[i],
                                        fmt::join(f.r[i].data(), f.r[i].data() + D, ", "), s_.t, s_.step));
   if (!(dt_ > 1e-12))
-    throw RuntimeFailure(fmt::format("time step collapsed to {:.3g} s at t = {:.6f} s ({} criterion)", dt_, s_.t,
-                                     dt_criterion_));
+    throw RuntimeFailure(
+        fmt::format("time step collapsed to {:.3g} s at t = {:.6f} s ({} criterion)", dt_, s_.t, dt_criterion_));
 }
 
 // ---- the time loop ------------------------------------------------------------------
@@ -276,17 +276,22 @@ io::Frame make_frame(const State<D>& s, const std::vector<std::string>& fields) 
       for (std::size_t i = 0; i < nf; ++i) vec3(a[i], &ff.f64[3 * i]);
       for (std::size_t i = 0; i < nw; ++i) vec3(b[i], &ff.f64[3 * (nf + i)]);
     };
-    if (name == "velocity") vectors(s.fluid.v, s.walls.v);
-    else if (name == "acceleration") vectors(s.fluid.dvdt, s.walls.dvdt);
-    else if (name == "pressure") scalars(s.fluid.p, s.walls.p);
-    else if (name == "density") scalars(s.fluid.rho, s.walls.rho);
-    else if (name == "mass") scalars(s.fluid.m, s.walls.m);
+    if (name == "velocity")
+      vectors(s.fluid.v, s.walls.v);
+    else if (name == "acceleration")
+      vectors(s.fluid.dvdt, s.walls.dvdt);
+    else if (name == "pressure")
+      scalars(s.fluid.p, s.walls.p);
+    else if (name == "density")
+      scalars(s.fluid.rho, s.walls.rho);
+    else if (name == "mass")
+      scalars(s.fluid.m, s.walls.m);
     else if (name == "kind" || name == "id") {
       ff.is_int = true;
       ff.i32.resize(n);
       for (std::size_t i = 0; i < n; ++i)
-        ff.i32[i] = name == "kind" ? (i < nf ? 0 : 1)
-                                   : static_cast<std::int32_t>(i < nf ? s.fluid.id[i] : s.walls.id[i - nf]);
+        ff.i32[i] =
+            name == "kind" ? (i < nf ? 0 : 1) : static_cast<std::int32_t>(i < nf ? s.fluid.id[i] : s.walls.id[i - nf]);
     }
     fr.fields.push_back(std::move(ff));
   }
@@ -335,8 +340,8 @@ int run_dimension(const Scene& scene, const std::filesystem::path& dir, bool pro
   auto write_series = [&] {
     const Measurements m = sim.measure();
     series << fmt::format("{:.9g},{:.6g},{},{:.9g},{:.9g},{:.9g},{:.6g},{:.6g},{:.6g},{:.6g},{:.4g},{},{}\n", s.t,
-                          sim.last_dt(), s.step, m.kinetic, m.potential, m.kinetic + m.potential, m.max_speed,
-                          m.front, m.mean_p_fluid, m.mean_p_all, m.max_density_deviation, s.lost.size(),
+                          sim.last_dt(), s.step, m.kinetic, m.potential, m.kinetic + m.potential, m.max_speed, m.front,
+                          m.mean_p_fluid, m.mean_p_all, m.max_density_deviation, s.lost.size(),
                           sim.last_dt_criterion());
   };
   auto write_frame = [&] {
@@ -355,11 +360,10 @@ int run_dimension(const Scene& scene, const std::filesystem::path& dir, bool pro
     summary.steps = s.step;
     summary.particles_out = s.lost.size();
     summary.wall_seconds = std::chrono::duration<double>(clock::now() - t0).count();
-    summary.particle_steps_per_second =
-        summary.wall_seconds > 0
-            ? static_cast<double>(summary.fluid_particles + summary.wall_particles) * static_cast<double>(s.step) /
-                  summary.wall_seconds
-            : 0.0;
+    summary.particle_steps_per_second = summary.wall_seconds > 0
+                                            ? static_cast<double>(summary.fluid_particles + summary.wall_particles) *
+                                                  static_cast<double>(s.step) / summary.wall_seconds
+                                            : 0.0;
     if (const std::string rep = sim.model().filter->report(); !rep.empty()) summary.notes.push_back({"filter", rep});
     if (!s.lost_time.empty()) {
       std::string csv = "# particles removed after leaving the domain; SI units\nid,t,x,y_or_z,z,vx,vy_or_vz,vz\n";
@@ -419,8 +423,8 @@ int run_dimension(const Scene& scene, const std::filesystem::path& dir, bool pro
 }  // namespace
 
 int run_scene(const Scene& scene, const RunOptions& options) {
-  const std::filesystem::path dir = options.output_dir.empty() ? std::filesystem::path(scene.output_directory)
-                                                               : options.output_dir;
+  const std::filesystem::path dir =
+      options.output_dir.empty() ? std::filesystem::path(scene.output_directory) : options.output_dir;
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec || !std::filesystem::is_directory(dir)) {

@@ -31,18 +31,18 @@ struct Model {
 
 // Global measurements of the current state (series.csv columns).
 struct Measurements {
-  double kinetic = 0;        // J (2D: J per m of width)
-  double potential = 0;      // J, relative to z = 0
-  double max_speed = 0;      // m/s
-  double front = 0;          // m: largest x of fluid less than 0.1 m above the floor's wall surface
-  double mean_p_fluid = 0;   // Pa, over fluid particles
-  double mean_p_all = 0;     // Pa, over fluid and wall particles (the thesis' definition)
+  double kinetic = 0;                // J (2D: J per m of width)
+  double potential = 0;              // J, relative to z = 0
+  double max_speed = 0;              // m/s
+  double front = 0;                  // m: largest x of fluid less than 0.1 m above the floor's wall surface
+  double mean_p_fluid = 0;           // Pa, over fluid particles
+  double mean_p_all = 0;             // Pa, over fluid and wall particles (the thesis' definition)
   double max_density_deviation = 0;  // max |rho/rho0 - 1| over fluid
 };
 
 template <int D>
 class Simulation final : private Stepper<D> {
-public:
+ public:
   explicit Simulation(const Scene& scene);
 
   // One step of the time loop (no output). Throws RuntimeFailure if the state breaks.
@@ -62,7 +62,7 @@ public:
   const std::string& last_dt_criterion() const { return dt_criterion_; }
   double last_dt() const { return dt_; }
 
-private:
+ private:
   void rhs(State<D>& s) override;
   void derive(State<D>& s) override;
   void sort_neighbours();

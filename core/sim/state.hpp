@@ -17,8 +17,8 @@ struct State {
   CellGrid<D> grid;
   typename CellGrid<D>::Index fluid_cells, wall_cells;
 
-  double t = 0;    // simulated time, s
-  long step = 0;   // completed steps
+  double t = 0;   // simulated time, s
+  long step = 0;  // completed steps
 
   // Scene constants (SI).
   double h = 0, dx = 0, rho0 = 0, c0 = 0;

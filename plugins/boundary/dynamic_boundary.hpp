@@ -15,7 +15,7 @@ namespace sph {
 
 template <int D>
 class DynamicBoundary final : public BoundaryModel<D> {
-public:
+ public:
   DynamicBoundary(bool clamp, long density_every) : clamp_(clamp), every_(density_every) {}
   bool walls_evolve_density(const State<D>& s) const override { return (s.step + 1) % every_ == 0; }
   void after_update(State<D>& s) const override {
@@ -23,7 +23,7 @@ public:
     for (double& rho : s.walls.rho) rho = std::max(rho, s.rho0);
   }
 
-private:
+ private:
   bool clamp_;
   long every_;
 };

@@ -11,7 +11,7 @@
 namespace sph {
 
 class TaitEos final : public EquationOfState {
-public:
+ public:
   TaitEos(double rho0, double c0, double gamma) : rho0_(rho0), c0_(c0), gamma_(gamma), b_(c0 * c0 * rho0 / gamma) {}
 
   void apply(const std::vector<double>& rho, std::vector<double>& p, std::vector<double>& c) const override {
@@ -33,11 +33,17 @@ public:
       }
     }
   }
-  double pressure(double rho) const override { return b_ * (std::pow(rho / rho0_, gamma_) - 1.0); }
-  double density(double p) const override { return rho0_ * std::pow(1.0 + p / b_, 1.0 / gamma_); }
-  double b() const { return b_; }
+  double pressure(double rho) const override {
+    return b_ * (std::pow(rho / rho0_, gamma_) - 1.0);
+  }
+  double density(double p) const override {
+    return rho0_ * std::pow(1.0 + p / b_, 1.0 / gamma_);
+  }
+  double b() const {
+    return b_;
+  }
 
-private:
+ private:
   double rho0_, c0_, gamma_, b_;
 };
 

@@ -10,8 +10,8 @@
 // reproduced exactly. Where A_a is ill-conditioned (too few neighbours, e.g. a droplet:
 // smallest/largest LDLT pivot below `min_rcond`) the particle falls back to Shepard,
 // rho_a <- sum_b m_b W_ab / sum_b (m_b/rho_b) W_ab, and the fallbacks are counted.
-#include <Eigen/Dense>
 #include <fmt/format.h>
+#include <Eigen/Dense>
 
 #include "core/physics/slots.hpp"
 
@@ -19,7 +19,7 @@ namespace sph {
 
 template <int D>
 class MlsFilter final : public DensityFilter<D> {
-public:
+ public:
   MlsFilter(long every, double min_rcond, bool include_walls)
       : every_(every), min_rcond_(min_rcond), include_walls_(include_walls) {}
   long every() const override { return every_; }
@@ -34,7 +34,7 @@ public:
   }
   long fallbacks() const { return fallbacks_; }
 
-private:
+ private:
   template <class K>
   void run(State<D>& s, const K& k) {
     using Mat = Eigen::Matrix<double, D + 1, D + 1>;

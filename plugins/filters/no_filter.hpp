@@ -6,7 +6,7 @@ namespace sph {
 
 template <int D>
 class NoFilter final : public DensityFilter<D> {
-public:
+ public:
   long every() const override { return 0; }
   void apply(State<D>&, const Kernel<D>&) override {}
 };

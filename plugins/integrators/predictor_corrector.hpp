@@ -12,7 +12,7 @@ namespace sph {
 
 template <int D>
 class PredictorCorrector final : public Integrator<D> {
-public:
+ public:
   int rhs_per_step() const override { return 2; }
 
   void step(State<D>& s, double dt, Stepper<D>& stepper) override {
@@ -31,7 +31,7 @@ public:
     stepper.derive(s);
   }
 
-private:
+ private:
   void advance(State<D>& s, double tau) {
     ParticleSet<D>& f = s.fluid;
     ParticleSet<D>& w = s.walls;

@@ -15,9 +15,12 @@ struct WendlandQuintic {
   double h = 0, inv_h = 0, norm = 0, support = 0, support2 = 0;
 
   static constexpr double alpha_unit() {
-    if constexpr (D == 1) return 3.0 / 4.0;
-    else if constexpr (D == 2) return 7.0 / (4.0 * std::numbers::pi);
-    else return 21.0 / (16.0 * std::numbers::pi);
+    if constexpr (D == 1)
+      return 3.0 / 4.0;
+    else if constexpr (D == 2)
+      return 7.0 / (4.0 * std::numbers::pi);
+    else
+      return 21.0 / (16.0 * std::numbers::pi);
   }
 
   WendlandQuintic() : WendlandQuintic(1.0) {}

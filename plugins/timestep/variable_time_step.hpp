@@ -14,7 +14,7 @@ namespace sph {
 
 template <int D>
 class VariableTimeStep final : public TimeStepControl<D> {
-public:
+ public:
   VariableTimeStep(double cfl, double dt_max) : cfl_(cfl), dt_max_(dt_max) {}
   TimeStepChoice next(const State<D>& s) const override {
     const double dt_f = s.max_accel > 0 ? std::sqrt(s.h / s.max_accel) : std::numeric_limits<double>::infinity();
@@ -34,17 +34,17 @@ public:
     return c;
   }
 
-private:
+ private:
   double cfl_, dt_max_;
 };
 
 template <int D>
 class FixedTimeStep final : public TimeStepControl<D> {
-public:
+ public:
   explicit FixedTimeStep(double dt) : dt_(dt) {}
   TimeStepChoice next(const State<D>&) const override { return {dt_, "fixed"}; }
 
-private:
+ private:
   double dt_;
 };
 
