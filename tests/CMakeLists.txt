@@ -25,3 +25,4 @@ sph_test(test_kernel unit)
 # Physics and validation tests (added separately):
 sph_test(test_still_tank physics)
 sph_test(test_dambreak_box validation)
+sph_test(test_determinism physics)
