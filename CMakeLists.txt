@@ -22,6 +22,8 @@ find_package(CLI11 REQUIRED)
 find_package(OpenMP REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+# sqrt without the errno branch (results unchanged: no negative arguments, NaN still propagates).
+add_compile_options(-fno-math-errno)
 if(SPH_NATIVE)
   add_compile_options(-march=native)
 endif()
