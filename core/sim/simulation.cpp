@@ -101,8 +101,11 @@ void Simulation<D>::derive(State<D>& s) {
   model_.boundary->after_update(s);
   model_.eos->apply(s.fluid.rho, s.fluid.p, s.fluid.c);
   model_.eos->apply(s.walls.rho, s.walls.p, s.walls.c);
-  for (ParticleSet<D>* set : {&s.fluid, &s.walls})
-    for (std::size_t i = 0; i < set->size(); ++i) set->p_rho2[i] = set->p[i] / (set->rho[i] * set->rho[i]);
+  for (ParticleSet<D>* set : {&s.fluid, &s.walls}) {
+    const auto n = static_cast<long>(set->size());
+#pragma omp parallel for schedule(static)
+    for (long i = 0; i < n; ++i) set->p_rho2[i] = set->p[i] / (set->rho[i] * set->rho[i]);
+  }
 }
 
 template <int D>
@@ -134,20 +137,19 @@ void Simulation<D>::remove_lost_particles() {
   if (n_out == 0) return;
   keep.reserve(f.size() - n_out);
   for (std::size_t i = 0; i < f.size(); ++i) (inside(f.r[i]) ? keep : lost).push_back(static_cast<std::uint32_t>(i));
-  ParticleSet<D> gone = f;
-  gone.gather(lost);
   const std::size_t first = s_.lost.size();
-  s_.lost.resize(first + gone.size());
-  for (std::size_t k = 0; k < gone.size(); ++k) {
-    s_.lost.r[first + k] = gone.r[k];
-    s_.lost.v[first + k] = gone.v[k];
-    s_.lost.rho[first + k] = gone.rho[k];
-    s_.lost.p[first + k] = gone.p[k];
-    s_.lost.m[first + k] = gone.m[k];
-    s_.lost.id[first + k] = gone.id[k];
+  s_.lost.resize(first + lost.size());
+  for (std::size_t k = 0; k < lost.size(); ++k) {
+    const std::uint32_t i = lost[k];
+    s_.lost.r[first + k] = f.r[i];
+    s_.lost.v[first + k] = f.v[i];
+    s_.lost.rho[first + k] = f.rho[i];
+    s_.lost.p[first + k] = f.p[i];
+    s_.lost.m[first + k] = f.m[i];
+    s_.lost.id[first + k] = f.id[i];
     s_.lost_time.push_back(s_.t);
-    spdlog::warn("particle {} left the domain at t = {:.4f} s at ({}) and was removed", gone.id[k], s_.t,
-                 fmt::join(gone.r[k].data(), gone.r[k].data() + D, ", "));
+    spdlog::warn("particle {} left the domain at t = {:.4f} s at ({}) and was removed", f.id[i], s_.t,
+                 fmt::join(f.r[i].data(), f.r[i].data() + D, ", "));
   }
   f.gather(keep);
 }
