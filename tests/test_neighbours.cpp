@@ -411,3 +411,58 @@ TEST_CASE("cell grid geometry: cover and cell numbering x fastest") {
   CHECK_FALSE(g.inside(Vec<3>(0, 0, -0.5 + 9 * 0.5)));
   CHECK(g.inside(Vec<3>(0, 0, -0.5 + 9 * 0.5 - 1e-9)));
 }
+
+// The per-step neighbour list (core/neighbours/neighbour_list.hpp): for every query, the
+// listed indices are exactly the particles within the radius, in cell order, and the
+// list is the same for 1 and 2 threads.
+#include <omp.h>
+
+#include "core/neighbours/neighbour_list.hpp"
+
+TEST_CASE_TEMPLATE("neighbour list equals brute force and ignores the thread count", T, std::integral_constant<int, 2>,
+                   std::integral_constant<int, 3>) {
+  constexpr int D = T::value;
+  std::mt19937 rng(12345u + D);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double radius = 0.11;
+  VecArray<D> x(D == 2 ? 3000 : 4000), w(500);
+  for (auto& p : x)
+    for (int d = 0; d < D; ++d) p[d] = u(rng);
+  for (auto& p : w)
+    for (int d = 0; d < D; ++d) p[d] = 2.0 * u(rng) - 0.5;  // partly outside the grid
+  Vec<D> lo = Vec<D>::Zero(), hi = Vec<D>::Ones();
+  CellGrid<D> grid;
+  grid.cover(lo, hi, radius);
+  typename CellGrid<D>::Index xi, wi;
+  {
+    const auto order = grid.sort(x, xi);
+    VecArray<D> y(x.size());
+    for (std::size_t i = 0; i < x.size(); ++i) y[i] = x[order[i]];
+    x = y;
+  }
+  {
+    const auto order = grid.sort(w, wi);
+    VecArray<D> y(w.size());
+    for (std::size_t i = 0; i < w.size(); ++i) y[i] = w[order[i]];
+    w = y;
+  }
+  for (const auto* set : {&x, &w}) {
+    const auto& idx = set == &x ? xi : wi;
+    NeighbourList one, two;
+    omp_set_num_threads(1);
+    build_neighbour_list(grid, x, x.size(), *set, idx, radius, one);
+    omp_set_num_threads(2);
+    build_neighbour_list(grid, x, x.size(), *set, idx, radius, two);
+    CHECK(one.offset == two.offset);
+    CHECK(one.index == two.index);
+    std::size_t wrong = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      std::set<std::uint32_t> listed(one.index.begin() + one.begin(i), one.index.begin() + one.end(i));
+      std::set<std::uint32_t> brute;
+      for (std::uint32_t j = 0; j < idx.binned; ++j)
+        if ((x[i] - (*set)[j]).squaredNorm() < radius * radius) brute.insert(j);
+      if (listed != brute || listed.size() != one.end(i) - one.begin(i)) ++wrong;
+    }
+    CHECK(wrong == 0);
+  }
+}

@@ -30,6 +30,8 @@ class CellGrid {
   struct Index {
     std::vector<std::uint32_t> start;
     std::uint32_t binned = 0;
+    std::vector<std::uint32_t> order;       // the last sort's order (new[i] = old[order[i]])
+    std::vector<std::uint32_t> cell, fill;  // scratch kept between sorts: no allocation per step
   };
 
   // Covers the box [lo, hi] (expanded by one cell on each side) with cells of side `cell`.

@@ -5,6 +5,7 @@
 // on the (fluid, walls) pair instead of branching inside every force).
 #include <cstdint>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <Eigen/Core>
@@ -90,12 +91,29 @@ struct ParticleSet {
   }
 
  private:
+  // Gathers into a scratch buffer of the same type and swaps: the old storage becomes
+  // the scratch for the next field, so a step allocates nothing.
   template <class T>
-  static void gather_field(std::vector<T>& f, const std::vector<std::uint32_t>& order) {
-    std::vector<T> tmp(order.size());
-    for (std::size_t i = 0; i < order.size(); ++i) tmp[i] = f[order[i]];
+  void gather_field(std::vector<T>& f, const std::vector<std::uint32_t>& order) {
+    std::vector<T>& tmp = scratch<T>();
+    tmp.resize(order.size());
+    const auto n = static_cast<long>(order.size());
+#pragma omp parallel for schedule(static) if (n > 20000)
+    for (long i = 0; i < n; ++i) tmp[i] = f[order[i]];
     f.swap(tmp);
   }
+  template <class T>
+  std::vector<T>& scratch() {
+    if constexpr (std::is_same_v<T, double>)
+      return scratch_real_;
+    else if constexpr (std::is_same_v<T, std::uint32_t>)
+      return scratch_id_;
+    else
+      return scratch_vec_;
+  }
+  std::vector<double> scratch_real_;
+  std::vector<std::uint32_t> scratch_id_;
+  VecArray<D> scratch_vec_;
 };
 
 }  // namespace sph

@@ -1,7 +1,8 @@
 #pragma once
 // The right-hand side of WCSPH, in its fixed order (ARCHITECTURE.md):
-//   1. neighbours: the cell grid is sorted once per step by the time loop, before the
-//      integrator, and reused by every evaluation within the step;
+//   1. neighbours: the cell grid is sorted and the neighbour lists (support + skin) are
+//      built once per step by the time loop, before the integrator, and reused by every
+//      evaluation within the step;
 //   2. equation of state: done by Stepper::derive after every update;
 //   3. boundary preparation: dynamic boundary particles need none (they carry their
 //      own density, evolved by continuity in pass 5);
@@ -46,7 +47,9 @@ void fluid_pass(State<D>& s, const K& k, const V& visc, double eps) {
   const double* wm = w.m.data();
   double max_mu = 0, max_acc2 = 0;
 
-#pragma omp parallel for schedule(static) reduction(max : max_mu, max_acc2)
+  // Dynamic chunks: free-surface particles have fewer neighbours than interior ones.
+  // Each particle is computed alone and the reductions are maxima: same bits for any schedule.
+#pragma omp parallel for schedule(dynamic, 128) reduction(max : max_mu, max_acc2)
   for (long i = 0; i < n; ++i) {
     const Vec<D> ri = fr[i], vi = fv[i];
     const double rhoi = frho[i], ci = fc[i];
@@ -73,14 +76,16 @@ void fluid_pass(State<D>& s, const K& k, const V& visc, double eps) {
       if constexpr (kXs) xs -= (mb * k.w(r) * inv_rho_mean) * dv;
     };
 
-    const auto fr_ranges = s.grid.ranges(ri, s.fluid_cells);
-    for (const auto& rg : fr_ranges)
-      for (std::uint32_t j = rg.begin; j < rg.end; ++j)
-        pair.template operator()<kXsph>(fr[j], fv[j], frho[j], fp[j], fc[j], fm[j]);
-    const auto wr_ranges = s.grid.ranges(ri, s.wall_cells);
-    for (const auto& rg : wr_ranges)
-      for (std::uint32_t j = rg.begin; j < rg.end; ++j)
-        pair.template operator()<false>(wr[j], wv[j], wrho[j], wp[j], wc[j], wm[j]);
+    const std::uint32_t* ff = s.fluid_fluid.index.data();
+    for (std::uint32_t q = s.fluid_fluid.begin(i), e = s.fluid_fluid.end(i); q < e; ++q) {
+      const std::uint32_t j = ff[q];
+      pair.template operator()<kXsph>(fr[j], fv[j], frho[j], fp[j], fc[j], fm[j]);
+    }
+    const std::uint32_t* fw = s.fluid_walls.index.data();
+    for (std::uint32_t q = s.fluid_walls.begin(i), e = s.fluid_walls.end(i); q < e; ++q) {
+      const std::uint32_t j = fw[q];
+      pair.template operator()<false>(wr[j], wv[j], wrho[j], wp[j], wc[j], wm[j]);
+    }
 
     acc += g;
     f.drhodt[i] = drho;
@@ -107,13 +112,14 @@ void wall_pass(State<D>& s, const K& k) {
   for (long i = 0; i < binned; ++i) {
     const Vec<D> ri = w.r[i], vi = w.v[i];
     double drho = 0;
-    for (const auto& rg : s.grid.ranges(ri, s.fluid_cells))
-      for (std::uint32_t j = rg.begin; j < rg.end; ++j) {
-        const Vec<D> dr = ri - f.r[j];
-        const double r2 = dr.squaredNorm();
-        if (r2 >= support2) continue;
-        drho += f.m[j] * (vi - f.v[j]).dot(dr) * k.grad_factor(std::sqrt(r2));
-      }
+    const std::uint32_t* wf = s.wall_fluid.index.data();
+    for (std::uint32_t q = s.wall_fluid.begin(i), e = s.wall_fluid.end(i); q < e; ++q) {
+      const std::uint32_t j = wf[q];
+      const Vec<D> dr = ri - f.r[j];
+      const double r2 = dr.squaredNorm();
+      if (r2 >= support2) continue;
+      drho += f.m[j] * (vi - f.v[j]).dot(dr) * k.grad_factor(std::sqrt(r2));
+    }
     w.drhodt[i] = drho;
   }
   // Walls outside the grid have no fluid within reach.

@@ -110,16 +110,30 @@ void Simulation<D>::derive(State<D>& s) {
 
 template <int D>
 void Simulation<D>::sort_neighbours() {
+  ParticleSet<D>& f = s_.fluid;
   Vec<D> lo = Vec<D>::Constant(std::numeric_limits<double>::infinity());
   Vec<D> hi = -lo;
-  for (const auto& x : s_.fluid.r) {
-    lo = lo.cwiseMin(x);
-    hi = hi.cwiseMax(x);
+  double vmax2 = 0, amax2 = 0;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    lo = lo.cwiseMin(f.r[i]);
+    hi = hi.cwiseMax(f.r[i]);
+    vmax2 = std::max({vmax2, f.v[i].squaredNorm(), f.drdt[i].squaredNorm()});
+    amax2 = std::max(amax2, f.dvdt[i].squaredNorm());
   }
-  if (s_.fluid.size() == 0) lo = hi = Vec<D>::Zero();
-  s_.grid.cover(lo, hi, support_);
-  s_.fluid.gather(s_.grid.sort(s_.fluid.r, s_.fluid_cells));
+  if (f.size() == 0) lo = hi = Vec<D>::Zero();
+  // Skin: twice the largest displacement a particle can make in the coming step
+  // (velocity plus what the acceleration adds), with a 50% margin; so a pair that
+  // comes within the support during the step is in the list built now.
+  const double dt = dt_ > 0 ? dt_ : 0.0;
+  s_.skin = std::max(0.01 * support_, 3.0 * dt * (std::sqrt(vmax2) + dt * std::sqrt(amax2)));
+  const double radius = support_ + s_.skin;
+  s_.grid.cover(lo, hi, radius);
+  f.gather(s_.grid.sort(f.r, s_.fluid_cells));
   s_.walls.gather(s_.grid.sort(s_.walls.r, s_.wall_cells));
+  build_neighbour_list(s_.grid, f.r, f.size(), f.r, s_.fluid_cells, radius, s_.fluid_fluid);
+  build_neighbour_list(s_.grid, f.r, f.size(), s_.walls.r, s_.wall_cells, radius, s_.fluid_walls);
+  if (model_.boundary->walls_evolve_density(s_))
+    build_neighbour_list(s_.grid, s_.walls.r, s_.wall_cells.binned, f.r, s_.fluid_cells, radius, s_.wall_fluid);
 }
 
 template <int D>
@@ -367,6 +381,14 @@ int run_dimension(const Scene& scene, const std::filesystem::path& dir, bool pro
                                                   static_cast<double>(s.step) / summary.wall_seconds
                                             : 0.0;
     if (const std::string rep = sim.model().filter->report(); !rep.empty()) summary.notes.push_back({"filter", rep});
+    if (s.fluid.size()) {
+      const double listed = static_cast<double>(s.fluid_fluid.index.size() + s.fluid_walls.index.size());
+      summary.notes.push_back(
+          {"neighbour_list",
+           fmt::format("{:.1f} listed neighbours per fluid particle (support + skin {:.3g} m), {} bytes of lists",
+                       listed / static_cast<double>(s.fluid.size()), s.skin,
+                       s.fluid_fluid.bytes() + s.fluid_walls.bytes() + s.wall_fluid.bytes())});
+    }
     if (!s.lost_time.empty()) {
       std::string csv = "# particles removed after leaving the domain; SI units\nid,t,x,y_or_z,z,vx,vy_or_vz,vz\n";
       for (std::size_t i = 0; i < s.lost.size(); ++i) {

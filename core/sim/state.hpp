@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "core/neighbours/cell_grid.hpp"
+#include "core/neighbours/neighbour_list.hpp"
 #include "core/particles/particle_set.hpp"
 
 namespace sph {
@@ -16,6 +17,11 @@ struct State {
 
   CellGrid<D> grid;
   typename CellGrid<D>::Index fluid_cells, wall_cells;
+  // Built once per step within support + skin (core/neighbours/neighbour_list.hpp):
+  NeighbourList fluid_fluid;  // fluid a -> fluid b
+  NeighbourList fluid_walls;  // fluid a -> wall b
+  NeighbourList wall_fluid;   // binned wall a -> fluid b (walls that evolve density)
+  double skin = 0;            // m
 
   double t = 0;   // simulated time, s
   long step = 0;  // completed steps
