@@ -28,12 +28,11 @@ if(SPH_NATIVE)
   add_compile_options(-march=native)
 endif()
 
-# Provenance written into every run summary.
-execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE SPH_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT SPH_GIT_COMMIT)
-  set(SPH_GIT_COMMIT "unknown")
-endif()
+# Provenance written into every run summary: the commit is refreshed at every build.
+add_custom_target(sph_provenance
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${CMAKE_BINARY_DIR}/generated/sph_git_commit.hpp
+          -P ${CMAKE_SOURCE_DIR}/cmake/git_commit.cmake
+  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/sph_git_commit.hpp)
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _bt)
 set(SPH_CXX_FLAGS "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_bt}}")
 if(SPH_NATIVE)

@@ -12,7 +12,8 @@ add_library(sph_core STATIC
 )
 target_include_directories(sph_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sph_core PUBLIC Eigen3::Eigen yaml-cpp spdlog::spdlog fmt::fmt OpenMP::OpenMP_CXX)
+add_dependencies(sph_core sph_provenance)
+target_include_directories(sph_core PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_compile_definitions(sph_core PRIVATE
-  SPH_GIT_COMMIT="${SPH_GIT_COMMIT}"
   SPH_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
   SPH_CXX_FLAGS="${SPH_CXX_FLAGS}")

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "sph_git_commit.hpp"  // generated at build time (cmake/git_commit.cmake)
+
 namespace sph::io {
 
 namespace {
