@@ -78,6 +78,10 @@ std::vector<Field> scene_schema(int dim) {
       Field::plugin("time_step", "time_step", "time-step control", "variable"),
       Field::real("end_time", "simulated time to reach", "s").req().positive(),
       Field::integer("max_steps", "stop after this many steps (0: no limit)").def("0").range(0, 1e15),
+      Field::integer("max_lost_per_step",
+                     "the run fails if more fluid particles than this leave the domain in one step (SPHysics: 100)")
+          .def("100")
+          .range(1, 1e15),
       Field::map("output", "what is written and when",
                  {Field::string("directory", "results folder (default results/NAME; sph run -o overrides)"),
                   Field::real("interval", "time between VTK frames", "s").def("0.05").positive(),
@@ -186,7 +190,7 @@ Scene build_scene(const YAML::Node& raw_in, const std::string& label, const std:
     // The resolved scene gives c0 itself, so that it runs again as it is.
     s.resolved["fluid"].remove("c0_coefficient");
     s.resolved["fluid"].remove("reference_depth");
-    s.resolved["fluid"]["c0"] = s.c0;
+    s.resolved["fluid"]["c0"] = fmt::format("{}", s.c0);
     spdlog::info("c0 = {} sqrt(g {} m) = {:.6g} m/s", coef, depth, s.c0);
   }
 
@@ -209,9 +213,9 @@ Scene build_scene(const YAML::Node& raw_in, const std::string& label, const std:
     b.max[up] += 0.5 * (b.max[up] - b.min[up]);
     s.domain = b;
     YAML::Node dn;
-    for (int d = 0; d < dim; ++d) {
-      dn["min"].push_back(b.min[d]);
-      dn["max"].push_back(b.max[d]);
+    for (int d = 0; d < dim; ++d) {  // shortest text that reads back to the same double
+      dn["min"].push_back(fmt::format("{}", b.min[d]));
+      dn["max"].push_back(fmt::format("{}", b.max[d]));
     }
     dn["min"].SetStyle(YAML::EmitterStyle::Flow);
     dn["max"].SetStyle(YAML::EmitterStyle::Flow);
@@ -228,6 +232,7 @@ Scene build_scene(const YAML::Node& raw_in, const std::string& label, const std:
 
   s.end_time = res["end_time"].as<double>();
   s.max_steps = res["max_steps"].as<long>();
+  s.max_lost_per_step = res["max_lost_per_step"].as<long>();
   const YAML::Node out = res["output"];
   s.output_interval = out["interval"].as<double>();
   s.series_interval = out["series_interval"].as<double>();
@@ -235,6 +240,11 @@ Scene build_scene(const YAML::Node& raw_in, const std::string& label, const std:
   for (const auto& f : out["fields"]) s.output_fields.push_back(f.as<std::string>());
   s.output_directory = out["directory"] ? out["directory"].as<std::string>() : "results/" + s.name;
   if (!issues.empty()) throw SceneError(std::move(issues));
+  // Keys in schema order, whichever were filled in after validation.
+  YAML::Node ordered(YAML::NodeType::Map);
+  for (const auto& f : scene_schema(dim))
+    if (s.resolved[f.key]) ordered[f.key] = s.resolved[f.key];
+  s.resolved = ordered;
   return s;
 }
 

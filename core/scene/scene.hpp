@@ -41,6 +41,7 @@ struct Scene {
   std::vector<FluidBlock> fluid_blocks;
   double end_time = 0;  // s
   long max_steps = 0;   // 0: no limit
+  long max_lost_per_step = 100;  // more fluid particles than this leaving in one step: the run fails
 
   double output_interval = 0;  // s, between VTK frames
   double series_interval = 0;  // s, between rows of series.csv

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <limits>
 
+#include <fmt/chrono.h>
 #include <fmt/format.h>
 #include <spdlog/sinks/basic_file_sink.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
@@ -166,6 +167,12 @@ void Simulation<D>::remove_lost_particles() {
                  fmt::join(f.r[i].data(), f.r[i].data() + D, ", "));
   }
   f.gather(keep);
+  if (static_cast<long>(lost.size()) > scene_.max_lost_per_step || f.size() == 0)
+    throw RuntimeFailure(
+        fmt::format("{} fluid particles left the domain in one step at t = {:.6f} s (step {}), {} "
+                    "remain (max_lost_per_step = {}): the flow has blown up; a smaller time step "
+                    "(time_step.cfl) or a larger c0 usually cures it",
+                    lost.size(), s_.t, s_.step, f.size(), scene_.max_lost_per_step));
 }
 
 template <int D>
@@ -450,6 +457,23 @@ int run_scene(const Scene& scene, const RunOptions& options) {
   const std::filesystem::path dir =
       options.output_dir.empty() ? std::filesystem::path(scene.output_directory) : options.output_dir;
   std::error_code ec;
+  // Results of an earlier run in the same folder are kept, not overwritten or mixed
+  // with this run's frames: that folder is renamed with the time it was moved aside.
+  if (std::filesystem::exists(dir / "summary.json", ec)) {
+    const auto now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+    std::filesystem::path aside;
+    for (int k = 0;; ++k) {
+      aside = dir.string() + fmt::format(".{:%Y%m%d-%H%M%S}{}", fmt::localtime(now), k ? fmt::format("-{}", k) : "");
+      if (!std::filesystem::exists(aside)) break;
+    }
+    std::filesystem::rename(dir, aside, ec);
+    if (ec) {
+      spdlog::error("{} holds an earlier run and cannot be moved aside to {}: {}", dir.string(), aside.string(),
+                    ec.message());
+      return kExitIoError;
+    }
+    spdlog::info("{} held an earlier run: moved to {}", dir.string(), aside.string());
+  }
   std::filesystem::create_directories(dir, ec);
   if (ec || !std::filesystem::is_directory(dir)) {
     spdlog::error("cannot create the output folder {}: {}", dir.string(), ec.message());
