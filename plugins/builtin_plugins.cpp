@@ -43,16 +43,28 @@ std::any for_run_dimension(int dim, F&& f) {
   throw std::logic_error("runs are 2D or 3D");
 }
 
+template <template <int> class K>
+PluginEntry kernel_entry(std::string name, std::string summary, std::string reference) {
+  return {.slot = "kernel",
+          .name = std::move(name),
+          .summary = std::move(summary),
+          .reference = std::move(reference),
+          .params = {},
+          .dimensions = {1, 2, 3},
+          .make = [](const Params&, const BuildContext& c) {
+            return for_dimension(c.dimension, [&](auto d) { return std::any(Kernel<d()>{K<d()>(c.h)}); });
+          }};
+}
+
 void register_kernels(Registry& r) {
-  r.add({.slot = "kernel",
-         .name = "wendland",
-         .summary = "Wendland C2 (SPHysics' quintic), support 2h",
-         .reference = "Wendland (1995); SEED-SUMMARY kernel table (3.24)",
-         .params = {},
-         .dimensions = {1, 2, 3},
-         .make = [](const Params&, const BuildContext& c) {
-           return for_dimension(c.dimension, [&](auto d) { return std::any(Kernel<d()>{WendlandQuintic<d()>(c.h)}); });
-         }});
+  r.add(kernel_entry<WendlandQuintic>("wendland", "Wendland C2 (SPHysics' quintic), support 2h",
+                                      "Wendland (1995); SEED-SUMMARY kernel table (3.23-3.24)"));
+  r.add(kernel_entry<CubicSplineKernel>("cubic_spline", "cubic B-spline, support 2h",
+                                        "Monaghan & Lattanzio (1985); SEED-SUMMARY kernel table (3.21-3.22)"));
+  r.add(kernel_entry<QuadraticKernel>("quadratic", "quadratic, support 2h (a cusp at r = 0)",
+                                      "Johnson et al. (1996); SEED-SUMMARY kernel table (3.19-3.20)"));
+  r.add(kernel_entry<GaussianKernel>("gaussian", "Gaussian truncated at q = 2 and renormalised for the truncation",
+                                     "Gingold & Monaghan (1977); SEED-SUMMARY kernel table (3.17-3.18)"));
 }
 
 void register_eos(Registry& r) {

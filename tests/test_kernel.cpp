@@ -214,7 +214,7 @@ TEST_CASE_TEMPLATE("Kernel<D> variant dispatches to the Wendland kernel", T, std
   const Kernel<D> kv{WendlandQuintic<D>(h)};
   const WendlandQuintic<D> direct(h);
   CHECK(kernel_support<D>(kv) == doctest::Approx(2.0 * h));
-  const double integral = std::visit([](const auto& k) { return integral_of_w(k); }, kv);
+  const double integral = integral_of_w(std::get<WendlandQuintic<D>>(kv));
   CHECK(std::abs(integral - 1.0) < 1e-6);
   for (double r : {0.0, 0.3 * h, h, 1.7 * h, 2.0 * h, 2.2 * h}) {
     const double wv = std::visit([&](const auto& k) { return k.w(r); }, kv);

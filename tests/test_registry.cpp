@@ -36,7 +36,7 @@ const std::map<std::string, std::vector<std::string>> kExpectedPlugins = {
     {"density_filter", {"mls", "none"}},
     {"eos", {"tait"}},
     {"integrator", {"predictor_corrector"}},
-    {"kernel", {"wendland"}},
+    {"kernel", {"cubic_spline", "gaussian", "quadratic", "wendland"}},
     {"time_step", {"fixed", "variable"}},
     {"viscosity", {"artificial", "none"}},
     {"xsph", {"monaghan", "none"}},
@@ -248,9 +248,9 @@ TEST_CASE("builtin registry lists exactly the expected plugins in every slot") {
       CHECK_FALSE(e->dimensions.empty());
     }
   }
-  CHECK(reg.find("kernel", "cubic_spline") == nullptr);
+  CHECK(reg.find("kernel", "no_such_kernel") == nullptr);
   CHECK(reg.find("no_such_slot", "wendland") == nullptr);
-  CHECK_THROWS_AS(reg.get("kernel", "cubic_spline"), std::logic_error);
+  CHECK_THROWS_AS(reg.get("kernel", "no_such_kernel"), std::logic_error);
   CHECK(reg.names("no_such_slot").empty());
 }
 
@@ -305,8 +305,11 @@ TEST_CASE("every plugin builds from its defaults in every dimension it declares"
         ++built;
       }
     }
-  // 13 plugins: 3 in 1, 2 and 3 dimensions (wendland, tait, two viscosities: 4), the rest in 2 and 3.
-  CHECK(built == 4 * 3 + 9 * 2);
+  // Every plugin was built once in each dimension it declares.
+  std::size_t declared = 0;
+  for (const auto& [slot, names] : kExpectedPlugins)
+    for (const auto& name : names) declared += reg.get(slot, name).dimensions.size();
+  CHECK(built == declared);
 }
 
 TEST_CASE("registry rejects duplicates, unknown slots and missing factories") {
@@ -448,7 +451,7 @@ TEST_CASE("a misspelled plugin name is located and a correction suggested") {
     CHECK(i.column == 11);
     CHECK(i.path == "physics.kernel.type");
     CHECK(contains(i.message, "wendlnd"));
-    CHECK(contains(i.message, "allowed: wendland"));
+    CHECK(contains(i.message, "allowed: cubic_spline, gaussian, quadratic, wendland"));
     CHECK(contains(i.message, "did you mean 'wendland'"));
     CHECK(contains(i.format(), "test.yaml:20:11: physics.kernel.type: "));
   }

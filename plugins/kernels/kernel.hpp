@@ -4,12 +4,15 @@
 // is a new header plus one line in this variant and one registration.
 #include <variant>
 
+#include "plugins/kernels/cubic_spline.hpp"
+#include "plugins/kernels/gaussian.hpp"
+#include "plugins/kernels/quadratic.hpp"
 #include "plugins/kernels/wendland_quintic.hpp"
 
 namespace sph {
 
 template <int D>
-using Kernel = std::variant<WendlandQuintic<D>>;
+using Kernel = std::variant<WendlandQuintic<D>, CubicSplineKernel<D>, QuadraticKernel<D>, GaussianKernel<D>>;
 
 // Support radius (m) of whichever kernel is held.
 template <int D>
