@@ -5,9 +5,12 @@
 
 #include "core/registry/registry.hpp"
 #include "plugins/boundary/dynamic_boundary.hpp"
+#include "plugins/diffusion/density_diffusion.hpp"
+#include "plugins/eos/morris.hpp"
 #include "plugins/eos/tait.hpp"
 #include "plugins/filters/mls.hpp"
 #include "plugins/filters/no_filter.hpp"
+#include "plugins/filters/shepard.hpp"
 #include "plugins/integrators/predictor_corrector.hpp"
 #include "plugins/kernels/kernel.hpp"
 #include "plugins/timestep/variable_time_step.hpp"
@@ -79,6 +82,18 @@ void register_eos(Registry& r) {
          }});
 }
 
+void register_eos_morris(Registry& r) {
+  r.add({.slot = "eos",
+         .name = "morris",
+         .summary = "Morris: P = c0^2 (rho - rho0), constant sound speed c0",
+         .reference = "Morris et al. (1997)",
+         .params = {},
+         .dimensions = {1, 2, 3},
+         .make = [](const Params&, const BuildContext& c) {
+           return std::any(std::shared_ptr<EquationOfState>(std::make_shared<MorrisEos>(c.rho0, c.c0)));
+         }});
+}
+
 void register_density(Registry& r) {
   r.add({.slot = "density",
          .name = "continuity",
@@ -128,6 +143,20 @@ void register_filters(Registry& r) {
          }});
   r.add(
       {.slot = "density_filter",
+       .name = "shepard",
+       .summary = "zeroth-order Shepard density reinitialisation every N steps",
+       .reference = "SEED-SUMMARY (5.4-5.5); Colagrossi & Landrini (2003)",
+       .params = {Field::integer("every", "apply every N steps (the thesis: 20-50, 30 used)").def("30").range(1, 1e9),
+                  Field::boolean("include_walls", "sum over wall neighbours too (SPHysics: fluid only)").def("false")},
+       .dimensions = {2, 3},
+       .make = [](const Params& p, const BuildContext& c) {
+         return for_run_dimension(c.dimension, [&](auto d) {
+           return std::any(std::shared_ptr<DensityFilter<d()>>(
+               std::make_shared<ShepardFilter<d()>>(p.integer("every"), p.boolean("include_walls"))));
+         });
+       }});
+  r.add(
+      {.slot = "density_filter",
        .name = "mls",
        .summary = "first-order moving-least-squares density reinitialisation every N steps (Shepard where singular)",
        .reference = "Dilts (1999), Colagrossi & Landrini (2003); SEED-SUMMARY (5.6-5.11)",
@@ -145,6 +174,38 @@ void register_filters(Registry& r) {
                std::make_shared<MlsFilter<d()>>(p.integer("every"), p.real("min_rcond"), p.boolean("include_walls"))));
          });
        }});
+}
+
+void register_diffusion(Registry& r) {
+  const Field delta = Field::real("delta", "diffusion coefficient (DualSPHysics: 0.1)").def("0.1").range(0.0, 1.0);
+  r.add({.slot = "density_diffusion",
+         .name = "none",
+         .summary = "no diffusive term",
+         .reference = "",
+         .params = {},
+         .dimensions = {1, 2, 3},
+         .make = [](const Params&, const BuildContext&) { return std::any(DensityDiffusion{NoDiffusion{}}); }});
+  r.add({.slot = "density_diffusion",
+         .name = "molteni",
+         .summary =
+             "delta h c0 sum 2 (rho_a - rho_b) r_ab . grad W / (r^2 + eta^2) V_b (diffuses hydrostatic density too)",
+         .reference = "Molteni & Colagrossi (2009), eq. 9",
+         .params = {delta},
+         .dimensions = {1, 2, 3},
+         .make = [](const Params& p, const BuildContext& c) {
+           return std::any(DensityDiffusion{MolteniDiffusion{2.0 * p.real("delta") * c.h * c.c0}});
+         }});
+  r.add({.slot = "density_diffusion",
+         .name = "fourtakas",
+         .summary = "as molteni on the dynamic density: the hydrostatic density difference is subtracted",
+         .reference = "Fourtakas et al. (2019), eq. 12; DualSPHysics' DDT type 2",
+         .params = {delta},
+         .dimensions = {1, 2, 3},
+         .make = [](const Params& p, const BuildContext& c) {
+           const double g = -c.gravity[static_cast<std::size_t>(c.dimension - 1)];
+           return std::any(
+               DensityDiffusion{FourtakasDiffusion{2.0 * p.real("delta") * c.h * c.c0, c.rho0 * g / (c.c0 * c.c0)}});
+         }});
 }
 
 void register_boundaries(Registry& r) {
@@ -231,15 +292,18 @@ Registry make_builtin_registry() {
   r.add_slot("density", "how density evolves");
   r.add_slot("viscosity", "viscous term of the momentum equation");
   r.add_slot("density_filter", "periodic density reinitialisation");
+  r.add_slot("density_diffusion", "diffusive term in the continuity equation");
   r.add_slot("boundary", "wall treatment");
   r.add_slot("xsph", "transport-velocity correction");
   r.add_slot("integrator", "time integration scheme");
   r.add_slot("time_step", "time-step control");
   register_kernels(r);
   register_eos(r);
+  register_eos_morris(r);
   register_density(r);
   register_viscosity(r);
   register_filters(r);
+  register_diffusion(r);
   register_boundaries(r);
   register_xsph(r);
   register_integrators(r);

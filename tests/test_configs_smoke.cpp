@@ -33,8 +33,10 @@ TEST_CASE("every scene in configs/ validates and runs a few steps") {
     if (entry.path().extension() != ".yaml") continue;
     CAPTURE(entry.path().string());
     const Scene scene = load_scene(entry.path());
-    if (scene.dimension == 2) smoke<2>(scene);
-    else smoke<3>(scene);
+    if (scene.dimension == 2)
+      smoke<2>(scene);
+    else
+      smoke<3>(scene);
     ++count;
   }
   CHECK(count >= 3);

@@ -12,7 +12,9 @@
 #include <vector>
 
 #include <doctest/doctest.h>
+
 #include <yaml-cpp/yaml.h>
+#include "plugins/diffusion/density_diffusion.hpp"
 
 #include "core/config/errors.hpp"
 #include "core/config/text_match.hpp"
@@ -33,8 +35,9 @@ namespace {
 const std::map<std::string, std::vector<std::string>> kExpectedPlugins = {
     {"boundary", {"dbc"}},
     {"density", {"continuity"}},
-    {"density_filter", {"mls", "none"}},
-    {"eos", {"tait"}},
+    {"density_diffusion", {"fourtakas", "molteni", "none"}},
+    {"density_filter", {"mls", "none", "shepard"}},
+    {"eos", {"morris", "tait"}},
     {"integrator", {"predictor_corrector"}},
     {"kernel", {"cubic_spline", "gaussian", "quadratic", "wendland"}},
     {"time_step", {"fixed", "variable"}},
@@ -76,9 +79,12 @@ void check_product(const std::string& slot, const std::string& name, const std::
     REQUIRE(e != nullptr);
     REQUIRE(*e != nullptr);
     CHECK((*e)->pressure(c.rho0) == doctest::Approx(0.0));
-    // Tait with the default gamma = 7: B = c0^2 rho0 / 7.
-    const double b = c.c0 * c.c0 * c.rho0 / 7.0;
-    CHECK((*e)->pressure(1.01 * c.rho0) == doctest::Approx(b * (std::pow(1.01, 7.0) - 1.0)));
+    if (name == "tait") {  // the default gamma = 7: B = c0^2 rho0 / 7
+      const double b = c.c0 * c.c0 * c.rho0 / 7.0;
+      CHECK((*e)->pressure(1.01 * c.rho0) == doctest::Approx(b * (std::pow(1.01, 7.0) - 1.0)));
+    } else {  // morris: c0^2 (rho - rho0)
+      CHECK((*e)->pressure(1.01 * c.rho0) == doctest::Approx(c.c0 * c.c0 * 0.01 * c.rho0));
+    }
     CHECK((*e)->density((*e)->pressure(1.02 * c.rho0)) == doctest::Approx(1.02 * c.rho0));
     return;
   }
@@ -95,6 +101,14 @@ void check_product(const std::string& slot, const std::string& name, const std::
     } else {
       CHECK(std::holds_alternative<NoViscosity>(*v));
     }
+    return;
+  }
+  if (slot == "density_diffusion") {
+    const auto* d = std::any_cast<DensityDiffusion>(&made);
+    REQUIRE(d != nullptr);
+    if (name == "molteni") CHECK(std::get<MolteniDiffusion>(*d).coef == doctest::Approx(0.2 * c.h * c.c0));
+    if (name == "fourtakas") CHECK(std::get<FourtakasDiffusion>(*d).coef == doctest::Approx(0.2 * c.h * c.c0));
+    if (name == "none") CHECK(std::holds_alternative<NoDiffusion>(*d));
     return;
   }
   if (slot == "density") {
@@ -116,7 +130,7 @@ void check_product(const std::string& slot, const std::string& name, const std::
       const auto* f = std::any_cast<std::shared_ptr<DensityFilter<D>>>(&made);
       REQUIRE(f != nullptr);
       REQUIRE(*f != nullptr);
-      CHECK((*f)->every() == (name == "mls" ? 30 : 0));
+      CHECK((*f)->every() == (name == "none" ? 0 : 30));
       return;
     }
     if (slot == "boundary") {

@@ -8,6 +8,7 @@
 //      own density, evolved by continuity in pass 5);
 //   4. fluid pass, for every fluid particle a (gathering over fluid and wall b):
 //        density rate  drho_a/dt = sum_b m_b v_ab . grad_a W_ab            (4.4)
+//                      + density diffusion D_a over fluid b (plugins/diffusion)
 //        momentum      dv_a/dt   = -sum_b m_b (P_a/rho_a^2 + P_b/rho_b^2 + Pi_ab) grad_a W_ab + g   (4.1, 5.1)
 //        XSPH          dr_a/dt   = v_a + eps sum_b (m_b / rho_ab) v_ba W_ab (fluid b)   (5.19)
 //   5. wall pass (walls that evolve density): drho_a/dt = sum_b m_b v_ab . grad_a W_ab over fluid b.
@@ -18,6 +19,7 @@
 
 #include "core/physics/slots.hpp"
 #include "core/sim/state.hpp"
+#include "plugins/diffusion/density_diffusion.hpp"
 #include "plugins/kernels/kernel.hpp"
 #include "plugins/viscosity/viscosity.hpp"
 
@@ -25,8 +27,8 @@ namespace sph {
 
 namespace detail {
 
-template <int D, class K, class V, bool kXsph>
-void fluid_pass(State<D>& s, const K& k, const V& visc, double eps) {
+template <int D, class K, class V, class Diff, bool kXsph>
+void fluid_pass(State<D>& s, const K& k, const V& visc, const Diff& diff, double eps) {
   ParticleSet<D>& f = s.fluid;
   const ParticleSet<D>& w = s.walls;
   const double support2 = k.support2;
@@ -58,8 +60,9 @@ void fluid_pass(State<D>& s, const K& k, const V& visc, double eps) {
     Vec<D> acc = Vec<D>::Zero(), xs = Vec<D>::Zero();
 
     // One neighbour b (position, velocity, density, p/rho^2, sound speed, mass);
-    // kXs: apply XSPH (fluid neighbours only).
-    auto pair = [&]<bool kXs>(const Vec<D>& rb, const Vec<D>& vb, double rhob, double pb_rho2, double cb, double mb) {
+    // kFluid: b is a fluid particle (XSPH and density diffusion act between fluid only).
+    auto pair = [&]<bool kFluid>(const Vec<D>& rb, const Vec<D>& vb, double rhob, double pb_rho2, double cb,
+                                 double mb) {
       const Vec<D> dr = ri - rb;
       const double r2 = dr.squaredNorm();
       if (r2 >= support2 || r2 == 0.0) return;
@@ -73,13 +76,14 @@ void fluid_pass(State<D>& s, const K& k, const V& visc, double eps) {
       const double pib = visc.pi(vr, mu, 0.5 * (ci + cb), inv_rho_mean);
       acc -= (mb * (pi_term + pb_rho2 + pib) * F) * dr;
       mu_i = std::max(mu_i, std::abs(mu));
-      if constexpr (kXs) xs -= (mb * k.w(r) * inv_rho_mean) * dv;
+      if constexpr (kFluid && kXsph) xs -= (mb * k.w(r) * inv_rho_mean) * dv;
+      if constexpr (kFluid && Diff::kActive) drho += diff.term(rhoi, rhob, dr[D - 1], F * r2 / (r2 + eta2), mb / rhob);
     };
 
     const std::uint32_t* ff = s.fluid_fluid.index.data();
     for (std::uint32_t q = s.fluid_fluid.begin(i), e = s.fluid_fluid.end(i); q < e; ++q) {
       const std::uint32_t j = ff[q];
-      pair.template operator()<kXsph>(fr[j], fv[j], frho[j], fp[j], fc[j], fm[j]);
+      pair.template operator()<true>(fr[j], fv[j], frho[j], fp[j], fc[j], fm[j]);
     }
     const std::uint32_t* fw = s.fluid_walls.index.data();
     for (std::uint32_t q = s.fluid_walls.begin(i), e = s.fluid_walls.end(i); q < e; ++q) {
@@ -130,20 +134,23 @@ void wall_pass(State<D>& s, const K& k) {
 
 // Evaluates the right-hand side into s.fluid.{dvdt, drdt, drhodt} and s.walls.drhodt.
 template <int D>
-void compute_rhs(State<D>& s, const Kernel<D>& kernel, const Viscosity& viscosity, const XsphSettings& xsph,
-                 bool walls_evolve_density) {
+void compute_rhs(State<D>& s, const Kernel<D>& kernel, const Viscosity& viscosity, const DensityDiffusion& diffusion,
+                 const XsphSettings& xsph, bool walls_evolve_density) {
   std::visit(
-      [&](const auto& k, const auto& visc) {
+      [&](const auto& k, const auto& visc, const auto& diff) {
+        using K = std::decay_t<decltype(k)>;
+        using V = std::decay_t<decltype(visc)>;
+        using Df = std::decay_t<decltype(diff)>;
         if (xsph.eps != 0.0)
-          detail::fluid_pass<D, std::decay_t<decltype(k)>, std::decay_t<decltype(visc)>, true>(s, k, visc, xsph.eps);
+          detail::fluid_pass<D, K, V, Df, true>(s, k, visc, diff, xsph.eps);
         else
-          detail::fluid_pass<D, std::decay_t<decltype(k)>, std::decay_t<decltype(visc)>, false>(s, k, visc, 0.0);
+          detail::fluid_pass<D, K, V, Df, false>(s, k, visc, diff, 0.0);
         if (walls_evolve_density)
           detail::wall_pass<D>(s, k);
         else
           std::fill(s.walls.drhodt.begin(), s.walls.drhodt.end(), 0.0);
       },
-      kernel, viscosity);
+      kernel, viscosity, diffusion);
 }
 
 }  // namespace sph

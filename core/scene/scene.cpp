@@ -65,14 +65,16 @@ std::vector<Field> scene_schema(int dim) {
                                    Field::vector("velocity", "initial velocity", "m/s").def(vec_text(dim, 0.0))}))
                .req()})
           .req(),
-      Field::map("physics", "the WCSPH model: one plugin per slot (sph plugins lists them)",
-                 {Field::plugin("kernel", "kernel", "smoothing kernel", "wendland"),
-                  Field::plugin("eos", "eos", "equation of state", "tait"),
-                  Field::plugin("density", "density", "density evolution", "continuity"),
-                  Field::plugin("viscosity", "viscosity", "viscous term", "artificial"),
-                  Field::plugin("density_filter", "density_filter", "periodic density filter", "none"),
-                  Field::plugin("boundary", "boundary", "wall model", "dbc"),
-                  Field::plugin("xsph", "xsph", "XSPH correction", "none")})
+      Field::map(
+          "physics", "the WCSPH model: one plugin per slot (sph plugins lists them)",
+          {Field::plugin("kernel", "kernel", "smoothing kernel", "wendland"),
+           Field::plugin("eos", "eos", "equation of state", "tait"),
+           Field::plugin("density", "density", "density evolution", "continuity"),
+           Field::plugin("viscosity", "viscosity", "viscous term", "artificial"),
+           Field::plugin("density_filter", "density_filter", "periodic density filter", "none"),
+           Field::plugin("density_diffusion", "density_diffusion", "diffusive term in the continuity equation", "none"),
+           Field::plugin("boundary", "boundary", "wall model", "dbc"),
+           Field::plugin("xsph", "xsph", "XSPH correction", "none")})
           .def("{}"),
       Field::plugin("integrator", "integrator", "time integration", "predictor_corrector"),
       Field::plugin("time_step", "time_step", "time-step control", "variable"),

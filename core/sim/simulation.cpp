@@ -29,6 +29,7 @@ Simulation<D>::Simulation(const Scene& scene) : scene_(scene) {
   model_.kernel = reg.build<Kernel<D>>("kernel", phys["kernel"], ctx);
   model_.eos = reg.build<std::shared_ptr<EquationOfState>>("eos", phys["eos"], ctx);
   model_.viscosity = reg.build<Viscosity>("viscosity", phys["viscosity"], ctx);
+  model_.diffusion = reg.build<DensityDiffusion>("density_diffusion", phys["density_diffusion"], ctx);
   model_.filter = reg.build<std::shared_ptr<DensityFilter<D>>>("density_filter", phys["density_filter"], ctx);
   model_.boundary = reg.build<std::shared_ptr<BoundaryModel<D>>>("boundary", phys["boundary"], ctx);
   model_.xsph = reg.build<XsphSettings>("xsph", phys["xsph"], ctx);
@@ -94,7 +95,8 @@ Simulation<D>::Simulation(const Scene& scene) : scene_(scene) {
 
 template <int D>
 void Simulation<D>::rhs(State<D>& s) {
-  compute_rhs<D>(s, model_.kernel, model_.viscosity, model_.xsph, model_.boundary->walls_evolve_density(s));
+  compute_rhs<D>(s, model_.kernel, model_.viscosity, model_.diffusion, model_.xsph,
+                 model_.boundary->walls_evolve_density(s));
 }
 
 template <int D>

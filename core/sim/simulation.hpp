@@ -12,6 +12,7 @@
 #include "core/physics/slots.hpp"
 #include "core/scene/scene.hpp"
 #include "core/sim/state.hpp"
+#include "plugins/diffusion/density_diffusion.hpp"
 #include "plugins/viscosity/viscosity.hpp"
 
 namespace sph {
@@ -21,6 +22,7 @@ template <int D>
 struct Model {
   Kernel<D> kernel;
   Viscosity viscosity;
+  DensityDiffusion diffusion;
   XsphSettings xsph;
   std::shared_ptr<EquationOfState> eos;
   std::shared_ptr<BoundaryModel<D>> boundary;

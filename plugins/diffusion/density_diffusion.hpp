@@ -1,0 +1,48 @@
+#pragma once
+// Density diffusion terms added to the continuity equation (4.4), the modern
+// alternative to periodic density filters (DualSPHysics' default). Per fluid pair:
+//   D_a = delta h c0 sum_b psi_ab . grad_a W_ab V_b,  V_b = m_b / rho_b,
+//   Molteni & Colagrossi (2009):  psi_ab = 2 (rho_a - rho_b) r_ab / (r_ab^2 + eta^2)
+//   Fourtakas et al. (2019):      psi_ab = 2 ((rho_a - rho_b) - (rho_a^H - rho_b^H)) r_ab / (r_ab^2 + eta^2)
+// with r_ab = r_a - r_b, grad_a W_ab = F r_ab (F < 0), eta^2 = 0.01 h^2; so D_a grows
+// where the neighbours are denser. Fourtakas subtracts the hydrostatic density
+// difference, rho_b^H - rho_a^H = rho0 g (z_a - z_b) / c0^2 (the first-order form of
+// Tait's; exact for Morris), so a hydrostatic column is not diffused. Applied between
+// fluid particles only, as DualSPHysics does with dynamic boundaries. The sum
+// sum_a V_a D_a vanishes pair by pair: mass is conserved. delta dimensionless (0.1).
+namespace sph {
+
+struct NoDiffusion {
+  static constexpr bool kActive = false;
+  double term(double, double, double, double, double) const { return 0.0; }
+};
+
+struct MolteniDiffusion {
+  static constexpr bool kActive = true;
+  double coef = 0;  // 2 delta h c0, m^2/s
+  // (rho_a, rho_b, z_a - z_b, F r^2 / (r^2 + eta^2), V_b) -> contribution to drho_a/dt
+  double term(double rho_a, double rho_b, double, double f_r2, double vol_b) const {
+    return coef * (rho_a - rho_b) * f_r2 * vol_b;
+  }
+};
+
+struct FourtakasDiffusion {
+  static constexpr bool kActive = true;
+  double coef = 0;        // 2 delta h c0, m^2/s
+  double rho0_g_c02 = 0;  // rho0 g / c0^2, kg/m^4
+  double term(double rho_a, double rho_b, double dz, double f_r2, double vol_b) const {
+    // (rho_a - rho_b) - (rho_a^H - rho_b^H), rho_b^H - rho_a^H = rho0 g dz / c0^2.
+    return coef * ((rho_a - rho_b) + rho0_g_c02 * dz) * f_r2 * vol_b;
+  }
+};
+
+}  // namespace sph
+
+#include <variant>
+
+namespace sph {
+
+// The density-diffusion slot, visited once per pair loop with the kernel and viscosity.
+using DensityDiffusion = std::variant<NoDiffusion, MolteniDiffusion, FourtakasDiffusion>;
+
+}  // namespace sph

@@ -1,0 +1,55 @@
+#pragma once
+// Zeroth-order Shepard density filter, SEED-SUMMARY (5.4-5.5). Every `every` steps,
+// for each fluid particle a:
+//   rho_a <- sum_b m_b W~_ab,  W~_ab = W_ab / sum_b W_ab m_b / rho_b,
+// summing over fluid neighbours, self included (as SPHysics; `include_walls` adds wall
+// neighbours). A constant density field is reproduced exactly. The self term keeps the
+// denominator positive, so no particle needs a fallback.
+#include "core/physics/slots.hpp"
+
+namespace sph {
+
+template <int D>
+class ShepardFilter final : public DensityFilter<D> {
+ public:
+  ShepardFilter(long every, bool include_walls) : every_(every), include_walls_(include_walls) {}
+  long every() const override { return every_; }
+
+  void apply(State<D>& s, const Kernel<D>& kernel) override {
+    std::visit([&](const auto& k) { run(s, k); }, kernel);
+  }
+
+ private:
+  template <class K>
+  void run(State<D>& s, const K& k) {
+    ParticleSet<D>& f = s.fluid;
+    const ParticleSet<D>& w = s.walls;
+    const auto n = static_cast<long>(f.size());
+    out_.resize(f.size());
+#pragma omp parallel for schedule(static)
+    for (long i = 0; i < n; ++i) {
+      const Vec<D> ri = f.r[i];
+      double num = 0, den = 0;
+      auto accumulate = [&](const ParticleSet<D>& set, const typename CellGrid<D>::Index& idx) {
+        for (const auto& rg : s.grid.ranges(ri, idx))
+          for (std::uint32_t j = rg.begin; j < rg.end; ++j) {
+            const double r = (ri - set.r[j]).norm();
+            if (r >= k.support) continue;
+            const double W = k.w(r);
+            num += set.m[j] * W;
+            den += set.m[j] / set.rho[j] * W;
+          }
+      };
+      accumulate(f, s.fluid_cells);
+      if (include_walls_) accumulate(w, s.wall_cells);
+      out_[i] = num / den;
+    }
+    for (long i = 0; i < n; ++i) f.rho[i] = out_[i];
+  }
+
+  long every_;
+  bool include_walls_;
+  std::vector<double> out_;
+};
+
+}  // namespace sph
