@@ -260,6 +260,11 @@ TEST_CASE("builtin registry lists exactly the expected plugins in every slot") {
       CHECK_FALSE(e->summary.empty());
       CHECK(static_cast<bool>(e->make));
       CHECK_FALSE(e->dimensions.empty());
+      for (const auto& param : e->params) {  // `sph plugins` prints these: each documented
+        CAPTURE(param.key);
+        CHECK_FALSE(param.doc.empty());
+        CHECK((param.fallback.has_value() || param.required));
+      }
     }
   }
   CHECK(reg.find("kernel", "no_such_kernel") == nullptr);
