@@ -9,6 +9,8 @@ add_library(sph_core STATIC
   io/run_summary.cpp
   scene/scene.cpp
   sim/simulation.cpp
+  sim/simulation_2d.cpp
+  sim/simulation_3d.cpp
 )
 target_include_directories(sph_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sph_core PUBLIC Eigen3::Eigen yaml-cpp spdlog::spdlog fmt::fmt OpenMP::OpenMP_CXX)

@@ -13,6 +13,7 @@
 #include "plugins/filters/shepard.hpp"
 #include "plugins/integrators/predictor_corrector.hpp"
 #include "plugins/kernels/kernel.hpp"
+#include "plugins/tensile/tensile_correction.hpp"
 #include "plugins/timestep/variable_time_step.hpp"
 #include "plugins/viscosity/viscosity.hpp"
 
@@ -208,6 +209,32 @@ void register_diffusion(Registry& r) {
          }});
 }
 
+void register_tensile(Registry& r) {
+  r.add({.slot = "tensile_correction",
+         .name = "none",
+         .summary = "no tensile correction",
+         .reference = "",
+         .params = {},
+         .dimensions = {1, 2, 3},
+         .make = [](const Params&, const BuildContext&) { return std::any(TensileCorrection{NoTensile{}}); }});
+  r.add({.slot = "tensile_correction",
+         .name = "monaghan",
+         .summary = "short-range repulsion R_ab (W/W(dp))^n against particle clumping under tension",
+         .reference = "Monaghan (2000); SEED-SUMMARY (5.20-5.22)",
+         .params = {Field::real("eps_neg", "R_a = eps_neg |P_a| / rho_a^2 where P_a < 0").def("0.2").range(0.0, 10.0),
+                    Field::real("eps_pos", "R_a = eps_pos P_a / rho_a^2 where P_a >= 0").def("0.01").range(0.0, 10.0),
+                    Field::integer("n", "exponent of W(r) / W(dp)").def("4").range(1, 16)},
+         .dimensions = {1, 2, 3},
+         .make = [](const Params& p, const BuildContext& c) {
+           MonaghanTensile t;
+           t.dp = c.dp;
+           t.eps_neg = p.real("eps_neg");
+           t.eps_pos = p.real("eps_pos");
+           t.n = p.integer("n");
+           return std::any(TensileCorrection{t});
+         }});
+}
+
 void register_boundaries(Registry& r) {
   r.add({.slot = "boundary",
          .name = "dbc",
@@ -293,6 +320,7 @@ Registry make_builtin_registry() {
   r.add_slot("viscosity", "viscous term of the momentum equation");
   r.add_slot("density_filter", "periodic density reinitialisation");
   r.add_slot("density_diffusion", "diffusive term in the continuity equation");
+  r.add_slot("tensile_correction", "correction against the tensile instability");
   r.add_slot("boundary", "wall treatment");
   r.add_slot("xsph", "transport-velocity correction");
   r.add_slot("integrator", "time integration scheme");
@@ -304,6 +332,7 @@ Registry make_builtin_registry() {
   register_viscosity(r);
   register_filters(r);
   register_diffusion(r);
+  register_tensile(r);
   register_boundaries(r);
   register_xsph(r);
   register_integrators(r);

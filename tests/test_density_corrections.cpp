@@ -120,9 +120,10 @@ TEST_CASE("density diffusion: conserves mass, smooths, and Fourtakas keeps hydro
   const double support = kernel_support(k);
   const double coef = 2.0 * 0.1 * kH * kC0;
   auto diffusion_rate = [&](State<2>& s, const DensityDiffusion& d) {
-    compute_rhs<2>(s, k, Viscosity{NoViscosity{}}, DensityDiffusion{NoDiffusion{}}, XsphSettings{}, false);
+    compute_rhs<2>(s, k, Viscosity{NoViscosity{}}, DensityDiffusion{NoDiffusion{}}, TensileCorrection{NoTensile{}},
+                   XsphSettings{}, false);
     const std::vector<double> base = s.fluid.drhodt;
-    compute_rhs<2>(s, k, Viscosity{NoViscosity{}}, d, XsphSettings{}, false);
+    compute_rhs<2>(s, k, Viscosity{NoViscosity{}}, d, TensileCorrection{NoTensile{}}, XsphSettings{}, false);
     std::vector<double> out(base.size());
     for (std::size_t i = 0; i < base.size(); ++i) out[i] = s.fluid.drhodt[i] - base[i];
     return out;

@@ -62,7 +62,8 @@ ArtificialViscosity viscosity() {
 
 // Acceleration from the pressure term alone, and with viscosity, with p set to zero or not.
 VecArray<2> accel(State<2>& s, const Viscosity& v, const XsphSettings& x = {}) {
-  compute_rhs<2>(s, Kernel<2>{WendlandQuintic<2>(kH)}, v, DensityDiffusion{NoDiffusion{}}, x, false);
+  compute_rhs<2>(s, Kernel<2>{WendlandQuintic<2>(kH)}, v, DensityDiffusion{NoDiffusion{}},
+                 TensileCorrection{NoTensile{}}, x, false);
   return s.fluid.dvdt;
 }
 
@@ -115,4 +116,53 @@ TEST_CASE("XSPH corrections sum to zero momentum and are non-zero where velociti
   double worst = 0;
   for (std::size_t i = 0; i < u.fluid.size(); ++i) worst = std::max(worst, (u.fluid.drdt[i] - u.fluid.v[i]).norm());
   CHECK(worst == 0.0);
+}
+
+TEST_CASE("the tensile correction conserves momentum and repels particles closer than dp") {
+  State<2> s = block(6, false);  // densities 995-1005: both negative and positive pressures
+  const Kernel<2> k{CubicSplineKernel<2>(kH)};
+  auto run = [&](const TensileCorrection& t) {
+    compute_rhs<2>(s, k, Viscosity{NoViscosity{}}, DensityDiffusion{NoDiffusion{}}, t, XsphSettings{}, false);
+    return s.fluid.dvdt;
+  };
+  MonaghanTensile mt;
+  mt.dp = kDx;
+  const VecArray<2> a0 = run(TensileCorrection{NoTensile{}});
+  const VecArray<2> a1 = run(TensileCorrection{mt});
+  Vec<2> mom = Vec<2>::Zero();
+  double scale = 0;
+  for (std::size_t i = 0; i < a0.size(); ++i) {
+    mom += s.fluid.m[i] * (a1[i] - a0[i]);
+    scale += s.fluid.m[i] * (a1[i] - a0[i]).norm();
+  }
+  CHECK(scale > 0);
+  CHECK(mom.norm() < 1e-12 * scale);
+
+  // Two particles under tension (P < 0), 0.5 dp apart: the correction pushes them apart.
+  State<2> pair_state;
+  pair_state.fluid.resize(2);
+  pair_state.fluid.r[0] = Vec<2>(0, 0);
+  pair_state.fluid.r[1] = Vec<2>(0.5 * kDx, 0);
+  for (int i = 0; i < 2; ++i) {
+    pair_state.fluid.rho[i] = 990;
+    pair_state.fluid.m[i] = kRho0 * kDx * kDx;
+    pair_state.fluid.c[i] = kC0;
+    pair_state.fluid.p[i] = kC0 * kC0 * (990 - kRho0);
+    pair_state.fluid.p_rho2[i] = pair_state.fluid.p[i] / (990.0 * 990.0);
+  }
+  pair_state.grid.cover(Vec<2>(0, 0), Vec<2>(kDx, 0), 2 * kH);
+  pair_state.fluid.gather(pair_state.grid.sort(pair_state.fluid.r, pair_state.fluid_cells));
+  pair_state.walls.gather(pair_state.grid.sort(pair_state.walls.r, pair_state.wall_cells));
+  build_neighbour_list(pair_state.grid, pair_state.fluid.r, 2, pair_state.fluid.r, pair_state.fluid_cells, 2 * kH,
+                       pair_state.fluid_fluid);
+  build_neighbour_list(pair_state.grid, pair_state.fluid.r, 2, pair_state.walls.r, pair_state.wall_cells, 2 * kH,
+                       pair_state.fluid_walls);
+  auto push = [&](const TensileCorrection& t) {
+    compute_rhs<2>(pair_state, k, Viscosity{NoViscosity{}}, DensityDiffusion{NoDiffusion{}}, t, XsphSettings{}, false);
+    return pair_state.fluid.dvdt[1][0] - pair_state.fluid.dvdt[0][0];  // > 0: apart
+  };
+  const double without = push(TensileCorrection{NoTensile{}});
+  const double with = push(TensileCorrection{mt});
+  CHECK(without < 0);  // tension alone pulls the pair together: the instability
+  CHECK(with > 0);     // the correction overcomes it
 }

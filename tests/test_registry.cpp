@@ -15,6 +15,7 @@
 
 #include <yaml-cpp/yaml.h>
 #include "plugins/diffusion/density_diffusion.hpp"
+#include "plugins/tensile/tensile_correction.hpp"
 
 #include "core/config/errors.hpp"
 #include "core/config/text_match.hpp"
@@ -40,6 +41,7 @@ const std::map<std::string, std::vector<std::string>> kExpectedPlugins = {
     {"eos", {"morris", "tait"}},
     {"integrator", {"predictor_corrector"}},
     {"kernel", {"cubic_spline", "gaussian", "quadratic", "wendland"}},
+    {"tensile_correction", {"monaghan", "none"}},
     {"time_step", {"fixed", "variable"}},
     {"viscosity", {"artificial", "none"}},
     {"xsph", {"monaghan", "none"}},
@@ -109,6 +111,15 @@ void check_product(const std::string& slot, const std::string& name, const std::
     if (name == "molteni") CHECK(std::get<MolteniDiffusion>(*d).coef == doctest::Approx(0.2 * c.h * c.c0));
     if (name == "fourtakas") CHECK(std::get<FourtakasDiffusion>(*d).coef == doctest::Approx(0.2 * c.h * c.c0));
     if (name == "none") CHECK(std::holds_alternative<NoDiffusion>(*d));
+    return;
+  }
+  if (slot == "tensile_correction") {
+    const auto* t = std::any_cast<TensileCorrection>(&made);
+    REQUIRE(t != nullptr);
+    if (name == "monaghan") {
+      CHECK(std::get<MonaghanTensile>(*t).dp == doctest::Approx(c.dp));
+      CHECK(std::get<MonaghanTensile>(*t).n == 4);
+    }
     return;
   }
   if (slot == "density") {

@@ -9,7 +9,8 @@
 //   4. fluid pass, for every fluid particle a (gathering over fluid and wall b):
 //        density rate  drho_a/dt = sum_b m_b v_ab . grad_a W_ab            (4.4)
 //                      + density diffusion D_a over fluid b (plugins/diffusion)
-//        momentum      dv_a/dt   = -sum_b m_b (P_a/rho_a^2 + P_b/rho_b^2 + Pi_ab) grad_a W_ab + g   (4.1, 5.1)
+//        momentum      dv_a/dt   = -sum_b m_b (P_a/rho_a^2 + P_b/rho_b^2 + Pi_ab + R_ab f_ab^n) grad_a W_ab + g
+//                      (4.1, 5.1, 5.21; the tensile term only with a tensile correction)
 //        XSPH          dr_a/dt   = v_a + eps sum_b (m_b / rho_ab) v_ba W_ab (fluid b)   (5.19)
 //   5. wall pass (walls that evolve density): drho_a/dt = sum_b m_b v_ab . grad_a W_ab over fluid b.
 // Every loop is a gather (a writes only to a), so results do not depend on the thread
@@ -21,14 +22,15 @@
 #include "core/sim/state.hpp"
 #include "plugins/diffusion/density_diffusion.hpp"
 #include "plugins/kernels/kernel.hpp"
+#include "plugins/tensile/tensile_correction.hpp"
 #include "plugins/viscosity/viscosity.hpp"
 
 namespace sph {
 
 namespace detail {
 
-template <int D, class K, class V, class Diff, bool kXsph>
-void fluid_pass(State<D>& s, const K& k, const V& visc, const Diff& diff, double eps) {
+template <int D, class K, class V, class Diff, class Tens, bool kXsph>
+void fluid_pass(State<D>& s, const K& k, const V& visc, const Diff& diff, const Tens& tens, double eps) {
   ParticleSet<D>& f = s.fluid;
   const ParticleSet<D>& w = s.walls;
   const double support2 = k.support2;
@@ -48,9 +50,11 @@ void fluid_pass(State<D>& s, const K& k, const V& visc, const Diff& diff, double
   const double* wc = w.c.data();
   const double* wm = w.m.data();
   double max_mu = 0, max_acc2 = 0;
+  double inv_wdp = 0;
+  if constexpr (Tens::kActive) inv_wdp = 1.0 / k.w(tens.dp);
 
-  // Dynamic chunks: free-surface particles have fewer neighbours than interior ones.
-  // Each particle is computed alone and the reductions are maxima: same bits for any schedule.
+    // Dynamic chunks: free-surface particles have fewer neighbours than interior ones.
+    // Each particle is computed alone and the reductions are maxima: same bits for any schedule.
 #pragma omp parallel for schedule(dynamic, 128) reduction(max : max_mu, max_acc2)
   for (long i = 0; i < n; ++i) {
     const Vec<D> ri = fr[i], vi = fv[i];
@@ -74,7 +78,9 @@ void fluid_pass(State<D>& s, const K& k, const V& visc, const Diff& diff, double
       const double mu = h * vr / (r2 + eta2);
       const double inv_rho_mean = 2.0 / (rhoi + rhob);
       const double pib = visc.pi(vr, mu, 0.5 * (ci + cb), inv_rho_mean);
-      acc -= (mb * (pi_term + pb_rho2 + pib) * F) * dr;
+      double tensile = 0;
+      if constexpr (Tens::kActive) tensile = (tens.r_of(pi_term) + tens.r_of(pb_rho2)) * tens.f_n(k.w(r), inv_wdp);
+      acc -= (mb * (pi_term + pb_rho2 + pib + tensile) * F) * dr;
       mu_i = std::max(mu_i, std::abs(mu));
       if constexpr (kFluid && kXsph) xs -= (mb * k.w(r) * inv_rho_mean) * dv;
       if constexpr (kFluid && Diff::kActive) drho += diff.term(rhoi, rhob, dr[D - 1], F * r2 / (r2 + eta2), mb / rhob);
@@ -135,22 +141,23 @@ void wall_pass(State<D>& s, const K& k) {
 // Evaluates the right-hand side into s.fluid.{dvdt, drdt, drhodt} and s.walls.drhodt.
 template <int D>
 void compute_rhs(State<D>& s, const Kernel<D>& kernel, const Viscosity& viscosity, const DensityDiffusion& diffusion,
-                 const XsphSettings& xsph, bool walls_evolve_density) {
+                 const TensileCorrection& tensile, const XsphSettings& xsph, bool walls_evolve_density) {
   std::visit(
-      [&](const auto& k, const auto& visc, const auto& diff) {
+      [&](const auto& k, const auto& visc, const auto& diff, const auto& tens) {
         using K = std::decay_t<decltype(k)>;
         using V = std::decay_t<decltype(visc)>;
         using Df = std::decay_t<decltype(diff)>;
+        using Tn = std::decay_t<decltype(tens)>;
         if (xsph.eps != 0.0)
-          detail::fluid_pass<D, K, V, Df, true>(s, k, visc, diff, xsph.eps);
+          detail::fluid_pass<D, K, V, Df, Tn, true>(s, k, visc, diff, tens, xsph.eps);
         else
-          detail::fluid_pass<D, K, V, Df, false>(s, k, visc, diff, 0.0);
+          detail::fluid_pass<D, K, V, Df, Tn, false>(s, k, visc, diff, tens, 0.0);
         if (walls_evolve_density)
           detail::wall_pass<D>(s, k);
         else
           std::fill(s.walls.drhodt.begin(), s.walls.drhodt.end(), 0.0);
       },
-      kernel, viscosity, diffusion);
+      kernel, viscosity, diffusion, tensile);
 }
 
 }  // namespace sph

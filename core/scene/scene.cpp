@@ -73,6 +73,7 @@ std::vector<Field> scene_schema(int dim) {
            Field::plugin("viscosity", "viscosity", "viscous term", "artificial"),
            Field::plugin("density_filter", "density_filter", "periodic density filter", "none"),
            Field::plugin("density_diffusion", "density_diffusion", "diffusive term in the continuity equation", "none"),
+           Field::plugin("tensile_correction", "tensile_correction", "tensile-instability correction", "none"),
            Field::plugin("boundary", "boundary", "wall model", "dbc"),
            Field::plugin("xsph", "xsph", "XSPH correction", "none")})
           .def("{}"),
@@ -256,6 +257,7 @@ BuildContext Scene::build_context() const {
   BuildContext c;
   c.dimension = dimension;
   c.dx = dx;
+  c.dp = lattice == "bcc" ? (dimension == 2 ? dx / std::sqrt(2.0) : dx * std::sqrt(3.0) / 2.0) : dx;
   c.h = h;
   c.rho0 = rho0;
   c.c0 = c0;

@@ -13,6 +13,7 @@
 #include "core/scene/scene.hpp"
 #include "core/sim/state.hpp"
 #include "plugins/diffusion/density_diffusion.hpp"
+#include "plugins/tensile/tensile_correction.hpp"
 #include "plugins/viscosity/viscosity.hpp"
 
 namespace sph {
@@ -23,6 +24,7 @@ struct Model {
   Kernel<D> kernel;
   Viscosity viscosity;
   DensityDiffusion diffusion;
+  TensileCorrection tensile;
   XsphSettings xsph;
   std::shared_ptr<EquationOfState> eos;
   std::shared_ptr<BoundaryModel<D>> boundary;

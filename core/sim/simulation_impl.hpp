@@ -1,0 +1,272 @@
+#pragma once
+// Member definitions of Simulation<D>, instantiated once per dimension in
+// simulation_2d.cpp and simulation_3d.cpp (two translation units, so the many
+// specialised pair loops of each dimension compile in parallel).
+#include "core/sim/simulation.hpp"
+
+#include <omp.h>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+
+#include <fmt/chrono.h>
+#include <fmt/format.h>
+#include <spdlog/sinks/basic_file_sink.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include "core/config/errors.hpp"
+#include "core/io/vtk_writer.hpp"
+#include "core/physics/rhs.hpp"
+
+namespace sph {
+
+// ---- construction -------------------------------------------------------------------
+
+template <int D>
+Simulation<D>::Simulation(const Scene& scene) : scene_(scene) {
+  const Registry& reg = builtin_registry();
+  const BuildContext ctx = scene.build_context();
+  const YAML::Node& r = scene.resolved;
+  const YAML::Node phys = r["physics"];
+  model_.kernel = reg.build<Kernel<D>>("kernel", phys["kernel"], ctx);
+  model_.eos = reg.build<std::shared_ptr<EquationOfState>>("eos", phys["eos"], ctx);
+  model_.viscosity = reg.build<Viscosity>("viscosity", phys["viscosity"], ctx);
+  model_.diffusion = reg.build<DensityDiffusion>("density_diffusion", phys["density_diffusion"], ctx);
+  model_.tensile = reg.build<TensileCorrection>("tensile_correction", phys["tensile_correction"], ctx);
+  model_.filter = reg.build<std::shared_ptr<DensityFilter<D>>>("density_filter", phys["density_filter"], ctx);
+  model_.boundary = reg.build<std::shared_ptr<BoundaryModel<D>>>("boundary", phys["boundary"], ctx);
+  model_.xsph = reg.build<XsphSettings>("xsph", phys["xsph"], ctx);
+  model_.integrator = reg.build<std::shared_ptr<Integrator<D>>>("integrator", r["integrator"], ctx);
+  model_.time_step = reg.build<std::shared_ptr<TimeStepControl<D>>>("time_step", r["time_step"], ctx);
+  support_ = kernel_support(model_.kernel);
+
+  s_.h = scene.h;
+  s_.dx = scene.dx;
+  s_.rho0 = scene.rho0;
+  s_.c0 = scene.c0;
+  for (int d = 0; d < D; ++d) s_.gravity[d] = scene.gravity[d];
+
+  const int up = D - 1;
+  const double g = std::abs(scene.gravity[up]);
+  const double cell_volume = std::pow(scene.dx, D) / (scene.lattice == "bcc" ? 2.0 : 1.0);
+  // Mass = density x lattice volume, with the hydrostatic density: the mass is then
+  // consistent with the density, so a kernel sum (a Shepard or MLS filter) gives back
+  // the hydrostatic density instead of rho0 (which would wipe out the initial pressure).
+
+  // Fluid: each block on its lattice, hydrostatic density from the block's free surface.
+  std::uint32_t next_id = 0;
+  for (const auto& block : scene.fluid_blocks) {
+    const auto pts = lattice_points<D>(block.box, scene.dx, scene.lattice);
+    const std::size_t first = s_.fluid.size();
+    s_.fluid.resize(first + pts.size());
+    for (std::size_t k = 0; k < pts.size(); ++k) {
+      const std::size_t i = first + k;
+      s_.fluid.r[i] = pts[k];
+      for (int d = 0; d < D; ++d) s_.fluid.v[i][d] = block.velocity[d];
+      s_.fluid.rho[i] = model_.eos->density(scene.rho0 * g * (block.box.max[up] - pts[k][up]));
+      s_.fluid.m[i] = s_.fluid.rho[i] * cell_volume;
+      s_.fluid.id[i] = next_id++;
+    }
+  }
+  // Walls: hydrostatic under a fluid block (within one support horizontally), else rho0.
+  if (scene.has_tank) {
+    const auto pts = tank_wall_points<D>(scene.tank, scene.tank_layers, scene.dx, scene.lattice);
+    s_.walls.resize(pts.size());
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      s_.walls.r[i] = pts[i];
+      s_.walls.id[i] = next_id++;
+      double rho = scene.rho0;
+      for (const auto& block : scene.fluid_blocks) {
+        bool under = pts[i][up] <= block.box.max[up];
+        for (int d = 0; d < up; ++d)
+          under = under && pts[i][d] >= block.box.min[d] - support_ && pts[i][d] <= block.box.max[d] + support_;
+        if (under) rho = std::max(rho, model_.eos->density(scene.rho0 * g * (block.box.max[up] - pts[i][up])));
+      }
+      s_.walls.rho[i] = rho;
+      s_.walls.m[i] = rho * cell_volume;
+    }
+  }
+  sort_neighbours();
+  derive(s_);
+  rhs(s_);  // forces at t = 0 for the first time step
+  const TimeStepChoice first = model_.time_step->next(s_);
+  dt_ = first.dt;
+  dt_criterion_ = first.criterion;
+}
+
+// ---- the stepper --------------------------------------------------------------------
+
+template <int D>
+void Simulation<D>::rhs(State<D>& s) {
+  compute_rhs<D>(s, model_.kernel, model_.viscosity, model_.diffusion, model_.tensile, model_.xsph,
+                 model_.boundary->walls_evolve_density(s));
+}
+
+template <int D>
+void Simulation<D>::derive(State<D>& s) {
+  model_.boundary->after_update(s);
+  model_.eos->apply(s.fluid.rho, s.fluid.p, s.fluid.c);
+  model_.eos->apply(s.walls.rho, s.walls.p, s.walls.c);
+  for (ParticleSet<D>* set : {&s.fluid, &s.walls}) {
+    const auto n = static_cast<long>(set->size());
+#pragma omp parallel for schedule(static)
+    for (long i = 0; i < n; ++i) set->p_rho2[i] = set->p[i] / (set->rho[i] * set->rho[i]);
+  }
+}
+
+template <int D>
+void Simulation<D>::sort_neighbours() {
+  ParticleSet<D>& f = s_.fluid;
+  Vec<D> lo = Vec<D>::Constant(std::numeric_limits<double>::infinity());
+  Vec<D> hi = -lo;
+  double vmax2 = 0, amax2 = 0;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    lo = lo.cwiseMin(f.r[i]);
+    hi = hi.cwiseMax(f.r[i]);
+    vmax2 = std::max({vmax2, f.v[i].squaredNorm(), f.drdt[i].squaredNorm()});
+    amax2 = std::max(amax2, f.dvdt[i].squaredNorm());
+  }
+  if (f.size() == 0) lo = hi = Vec<D>::Zero();
+  // Skin: twice the largest displacement a particle can make in the coming step
+  // (velocity plus what the acceleration adds), with a 50% margin; so a pair that
+  // comes within the support during the step is in the list built now.
+  const double dt = dt_ > 0 ? dt_ : 0.0;
+  s_.skin = std::max(0.01 * support_, 3.0 * dt * (std::sqrt(vmax2) + dt * std::sqrt(amax2)));
+  const double radius = support_ + s_.skin;
+  s_.grid.cover(lo, hi, radius);
+  f.gather(s_.grid.sort(f.r, s_.fluid_cells));
+  s_.walls.gather(s_.grid.sort(s_.walls.r, s_.wall_cells));
+  build_neighbour_list(s_.grid, f.r, f.size(), f.r, s_.fluid_cells, radius, s_.fluid_fluid);
+  build_neighbour_list(s_.grid, f.r, f.size(), s_.walls.r, s_.wall_cells, radius, s_.fluid_walls);
+  if (model_.boundary->walls_evolve_density(s_))
+    build_neighbour_list(s_.grid, s_.walls.r, s_.wall_cells.binned, f.r, s_.fluid_cells, radius, s_.wall_fluid);
+}
+
+template <int D>
+void Simulation<D>::remove_lost_particles() {
+  ParticleSet<D>& f = s_.fluid;
+  const Box& dom = scene_.domain;
+  std::vector<std::uint32_t> keep, lost;
+  auto inside = [&](const Vec<D>& x) {
+    for (int d = 0; d < D; ++d)
+      if (!(x[d] >= dom.min[d] && x[d] <= dom.max[d])) return false;  // also catches NaN
+    return true;
+  };
+  std::size_t n_out = 0;
+  for (std::size_t i = 0; i < f.size(); ++i) n_out += inside(f.r[i]) ? 0 : 1;
+  if (n_out == 0) return;
+  keep.reserve(f.size() - n_out);
+  for (std::size_t i = 0; i < f.size(); ++i) (inside(f.r[i]) ? keep : lost).push_back(static_cast<std::uint32_t>(i));
+  const std::size_t first = s_.lost.size();
+  s_.lost.resize(first + lost.size());
+  for (std::size_t k = 0; k < lost.size(); ++k) {
+    const std::uint32_t i = lost[k];
+    s_.lost.r[first + k] = f.r[i];
+    s_.lost.v[first + k] = f.v[i];
+    s_.lost.rho[first + k] = f.rho[i];
+    s_.lost.p[first + k] = f.p[i];
+    s_.lost.m[first + k] = f.m[i];
+    s_.lost.id[first + k] = f.id[i];
+    s_.lost_time.push_back(s_.t);
+    spdlog::warn("particle {} left the domain at t = {:.4f} s at ({}) and was removed", f.id[i], s_.t,
+                 fmt::join(f.r[i].data(), f.r[i].data() + D, ", "));
+  }
+  f.gather(keep);
+  if (static_cast<long>(lost.size()) > scene_.max_lost_per_step || f.size() == 0)
+    throw RuntimeFailure(
+        fmt::format("{} fluid particles left the domain in one step at t = {:.6f} s (step {}), {} "
+                    "remain (max_lost_per_step = {}): the flow has blown up; a smaller time step "
+                    "(time_step.cfl) or a larger c0 usually cures it",
+                    lost.size(), s_.t, s_.step, f.size(), scene_.max_lost_per_step));
+}
+
+template <int D>
+void Simulation<D>::check_health() const {
+  const ParticleSet<D>& f = s_.fluid;
+  for (std::size_t i = 0; i < f.size(); ++i)
+    if (!std::isfinite(f.rho[i]) || !f.v[i].allFinite())
+      throw RuntimeFailure(fmt::format("NaN or Inf in particle {} at ({}) at t = {:.6f} s (step {})", f.id[i],
+                                       fmt::join(f.r[i].data(), f.r[i].data() + D, ", "), s_.t, s_.step));
+  if (!(dt_ > 1e-12))
+    throw RuntimeFailure(
+        fmt::format("time step collapsed to {:.3g} s at t = {:.6f} s ({} criterion)", dt_, s_.t, dt_criterion_));
+}
+
+// ---- the time loop ------------------------------------------------------------------
+
+template <int D>
+void Simulation<D>::advance() {
+  sort_neighbours();
+  model_.integrator->step(s_, dt_, *this);
+  s_.t += dt_;
+  ++s_.step;
+  const long every = model_.filter->every();
+  if (every > 0 && s_.step % every == 0) {
+    model_.filter->apply(s_, model_.kernel);
+    derive(s_);
+  }
+  remove_lost_particles();
+  const TimeStepChoice next = model_.time_step->next(s_);
+  dt_ = next.dt;
+  dt_criterion_ = next.criterion;
+  check_health();
+}
+
+template <int D>
+void Simulation<D>::run_until(double t_end) {
+  while (s_.t < t_end - 1e-12 && (scene_.max_steps == 0 || s_.step < scene_.max_steps)) {
+    dt_ = std::min(dt_, t_end - s_.t + 1e-15);
+    advance();
+  }
+}
+
+template <int D>
+Measurements Simulation<D>::measure() const {
+  const ParticleSet<D>& f = s_.fluid;
+  const ParticleSet<D>& w = s_.walls;
+  Measurements m;
+  const int up = D - 1;
+  const double g = -s_.gravity[up];
+  const double front_top = scene_.floor_z() + 0.1;
+  double front = -std::numeric_limits<double>::infinity(), psum = 0, max_v2 = 0;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    const double v2 = f.v[i].squaredNorm();
+    m.kinetic += 0.5 * f.m[i] * v2;
+    m.potential += f.m[i] * g * f.r[i][up];
+    max_v2 = std::max(max_v2, v2);
+    if (f.r[i][up] < front_top) front = std::max(front, f.r[i][0]);
+    psum += f.p[i];
+    m.max_density_deviation = std::max(m.max_density_deviation, std::abs(f.rho[i] / s_.rho0 - 1.0));
+  }
+  double wsum = 0;
+  for (std::size_t i = 0; i < w.size(); ++i) wsum += w.p[i];
+  m.max_speed = std::sqrt(max_v2);
+  m.front = f.size() ? front : std::numeric_limits<double>::quiet_NaN();
+  m.mean_p_fluid = f.size() ? psum / static_cast<double>(f.size()) : 0.0;
+  m.mean_p_all = (f.size() + w.size()) ? (psum + wsum) / static_cast<double>(f.size() + w.size()) : 0.0;
+  return m;
+}
+
+template <int D>
+double Simulation<D>::pressure_at(const Vec<D>& x) const {
+  const ParticleSet<D>& f = s_.fluid;
+  if (!s_.grid.inside(x)) return std::numeric_limits<double>::quiet_NaN();
+  return std::visit(
+      [&](const auto& k) {
+        double num = 0, den = 0;
+        for (const auto& rg : s_.grid.ranges(x, s_.fluid_cells))
+          for (std::uint32_t j = rg.begin; j < rg.end; ++j) {
+            const double r = (x - f.r[j]).norm();
+            if (r >= k.support) continue;
+            const double wv = k.w(r) * f.m[j] / f.rho[j];
+            num += f.p[j] * wv;
+            den += wv;
+          }
+        return den > 0 ? num / den : std::numeric_limits<double>::quiet_NaN();
+      },
+      model_.kernel);
+}
+
+}  // namespace sph
