@@ -1,5 +1,7 @@
 #include "core/sim/simulation.hpp"
 
+// The time loop with output (run_scene); Simulation<D> itself is in simulation_impl.hpp.
+
 #include <omp.h>
 
 #include <cmath>
@@ -14,7 +16,6 @@
 
 #include "core/config/errors.hpp"
 #include "core/io/vtk_writer.hpp"
-#include "core/physics/rhs.hpp"
 
 namespace sph {
 
