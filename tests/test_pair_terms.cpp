@@ -100,9 +100,15 @@ TEST_CASE("artificial viscosity vanishes for uniform motion") {
   State<2> s = block(4, true);
   const VecArray<2> a0 = accel(s, Viscosity{NoViscosity{}});
   const VecArray<2> a1 = accel(s, Viscosity{viscosity()});
-  double diff = 0;
-  for (std::size_t i = 0; i < a0.size(); ++i) diff = std::max(diff, (a1[i] - a0[i]).norm());
-  CHECK(diff == 0.0);
+  double diff = 0, scale = 0;
+  for (std::size_t i = 0; i < a0.size(); ++i) {
+    diff = std::max(diff, (a1[i] - a0[i]).norm());
+    scale = std::max(scale, a0[i].norm());
+  }
+  // Pi_ab is exactly zero for every pair; the two pair loops may still sum in a different
+  // lane order (vectorised, docs/performance.md), so the accelerations agree to round-off.
+  CHECK(scale > 0);
+  CHECK(diff <= 1e-12 * scale);
 }
 
 TEST_CASE("XSPH corrections sum to zero momentum and are non-zero where velocities differ") {

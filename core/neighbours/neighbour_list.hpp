@@ -11,6 +11,7 @@
 // and the chunks are concatenated in order.
 #include <omp.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -19,6 +20,10 @@
 namespace sph {
 
 struct NeighbourList {
+  // `index` holds kPadding valid entries past the last list, so a vectorised reader may
+  // round a list's length up to whole vectors (the extra lanes masked off) and never
+  // run a scalar remainder loop (core/physics/rhs.hpp).
+  static constexpr std::uint32_t kPadding = 8;
   std::vector<std::uint32_t> offset;  // size n + 1
   std::vector<std::uint32_t> index;
 
@@ -83,7 +88,8 @@ void build_neighbour_list(const CellGrid<D>& grid, const VecArray<D>& query, std
         for (std::size_t i = lo_c; i < hi_c; ++i) out.offset[i + 1] += static_cast<std::uint32_t>(total);
         total += chunk_used[c];
       }
-      out.index.resize(total);
+      out.index.resize(total + NeighbourList::kPadding);
+      std::fill(out.index.begin() + static_cast<long>(total), out.index.end(), 0u);  // 0: valid in a non-empty set
     }
     std::copy(mine.begin(), mine.begin() + static_cast<long>(used), out.index.begin() + out.offset[lo]);
   }

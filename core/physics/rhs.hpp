@@ -88,110 +88,204 @@ double sps_pass(State<D>& s, const K& k, const LaminarSpsViscosity& visc) {
   return max_nu_t;
 }
 
+// The fields of one neighbour set that the fluid pass reads, as flat arrays (vectors are D
+// consecutive doubles): the pair loop indexes them directly, with no Eigen temporaries.
+template <int D>
+struct PairSource {
+  const double *r, *v, *rho, *p_rho2, *c, *m;
+  const double* tau;  // tau / rho^2, kSymComponents<D> per particle (laminar_sps, fluid), else nullptr
+  explicit PairSource(const ParticleSet<D>& set, const SymTensor<D>* tau_b = nullptr)
+      : r(set.r.data()->data()),
+        v(set.v.data()->data()),
+        rho(set.rho.data()),
+        p_rho2(set.p_rho2.data()),
+        c(set.c.data()),
+        m(set.m.data()),
+        tau(tau_b ? tau_b->data() : nullptr) {}
+};
+
+// Particle a's own values and its sums over neighbours. Vectors are three scalars
+// (the components beyond D stay zero and are never touched): inside the vectorised pair
+// loop only scalars vectorise, a local array becomes per-lane memory.
+template <int D>
+struct PairSums {
+  double r0 = 0, r1 = 0, r2 = 0, v0 = 0, v1 = 0, v2 = 0;
+  double rho = 0, c = 0, p_rho2 = 0;
+  double corr[9] = {};             // A_a, row-major in a 3 x 3 layout (kernel correction only)
+  double tau[6] = {};              // tau_a / rho_a^2 (laminar_sps only)
+  double drho = 0, mu = 0;         // drho_a/dt, max_b |mu_ab|
+  double acc[3] = {}, xs[3] = {};  // dv_a/dt without gravity, XSPH sum
+};
+
+// x . y over the first D components.
+template <int D>
+inline double dot3(double x0, double x1, double x2, double y0, double y1, double y2) {
+  double s = x0 * y0;
+  if constexpr (D > 1) s += x1 * y1;
+  if constexpr (D > 2) s += x2 * y2;
+  return s;
+}
+
+// Adds the pairs of particle a (index ia, values in `a`) with the neighbours idx[0, n) of
+// `b` to a's sums. The body is branch-free (a pair outside the support contributes zeros
+// through masks), so the compiler vectorises it across neighbours: gathers, vector square
+// roots and divisions (docs/performance.md). kFluid: b is the fluid (XSPH, density
+// diffusion and tau_b act between fluid particles only). kXsph: add the XSPH sum (a
+// template parameter: a loop-invariant `if` inside keeps GCC 12 from vectorising).
+template <int D, class K, class V, class Diff, class Tens, bool kCorrected, bool kFluid, bool kXsph>
+inline void add_pairs(const K& k_in, const V& visc_in, const Diff& diff_in, const Tens& tens_in, double inv_wdp,
+                      std::uint32_t ia, PairSums<D>& a, const PairSource<D>& b, const std::uint32_t* idx,
+                      std::uint32_t n) {
+  static_assert(D >= 1 && D <= 3);
+  // Local copies of the plugins' parameters: read through a reference inside the loop,
+  // they keep GCC 12 from vectorising it.
+  const K k = k_in;
+  const V visc = visc_in;
+  const Diff diff = diff_in;
+  const Tens tens = tens_in;
+  const double support2 = k.support2, h = k.h, eta2 = 0.01 * k.h * k.h;
+  const double rhoi = a.rho, ci = a.c, pi_term = a.p_rho2;
+  const double ri0 = a.r0, ri1 = a.r1, ri2 = a.r2, vi0 = a.v0, vi1 = a.v1, vi2 = a.v2;
+  // A_a (kernel correction) and tau_a (SPS) as scalars; unused ones stay zero.
+  const double c00 = a.corr[0], c01 = a.corr[1], c02 = a.corr[2], c10 = a.corr[3], c11 = a.corr[4], c12 = a.corr[5],
+               c20 = a.corr[6], c21 = a.corr[7], c22 = a.corr[8];
+  const double t0 = a.tau[0], t1 = a.tau[1], t2 = a.tau[2], t3 = a.tau[3], t4 = a.tau[4], t5 = a.tau[5];
+  const double *br = b.r, *bv = b.v, *brho = b.rho, *bp = b.p_rho2, *bc = b.c, *bm = b.m, *btau = b.tau;
+  constexpr int kS = kSymComponents<D>;
+  double drho = 0, mu_max = 0;
+  double acc0 = 0, acc1 = 0, acc2 = 0, xs0 = 0, xs1 = 0, xs2 = 0;
+  // Whole vectors of 8 lanes: the lanes past n read the next list's entries (or the list's
+  // padding, NeighbourList::kPadding) and are masked off, so there is no scalar remainder
+  // loop, which took half the time for lists of about 40 entries.
+  const std::uint32_t n_vec = (n + 7u) & ~7u;
+#pragma omp simd simdlen(8) reduction(+ : drho, acc0, acc1, acc2, xs0, xs1, xs2) reduction(max : mu_max)
+  for (std::uint32_t q = 0; q < n_vec; ++q) {
+    // A signed 32-bit index: what a gather instruction takes (lists stay below 2^31 entries).
+    const auto j = static_cast<std::int32_t>(idx[q]);
+    const double dr0 = ri0 - br[D * j], dv0 = vi0 - bv[D * j];
+    double dr1 = 0, dv1 = 0, dr2 = 0, dv2 = 0;
+    if constexpr (D > 1) dr1 = ri1 - br[D * j + 1], dv1 = vi1 - bv[D * j + 1];
+    if constexpr (D > 2) dr2 = ri2 - br[D * j + 2], dv2 = vi2 - bv[D * j + 2];
+    const double r2 = dot3<D>(dr0, dr1, dr2, dr0, dr1, dr2);
+    const double vr = dot3<D>(dv0, dv1, dv2, dr0, dr1, dr2);
+    const bool in = q < n && r2 < support2 && r2 > 0.0;
+    const double r = std::sqrt(r2);
+    const double F = in ? k.grad_factor(r) : 0.0;
+    // grad_a W_ab = F r_ab, or A_a F r_ab corrected: `gw` stands for F r_ab in the terms.
+    double gw0 = F * dr0, gw1 = F * dr1, gw2 = F * dr2;
+    if constexpr (kCorrected) {
+      gw0 = F * dot3<D>(c00, c01, c02, dr0, dr1, dr2);
+      gw1 = F * dot3<D>(c10, c11, c12, dr0, dr1, dr2);
+      gw2 = F * dot3<D>(c20, c21, c22, dr0, dr1, dr2);
+    }
+    const double rhob = brho[j], pb_rho2 = bp[j], mb = bm[j];
+    double drho_pair = mb * dot3<D>(dv0, dv1, dv2, gw0, gw1, gw2);
+    const double inv_r2_eta2 = 1.0 / (r2 + eta2);
+    const double mu = in ? h * vr * inv_r2_eta2 : 0.0;
+    const double inv_rho_mean = 2.0 / (rhoi + rhob);
+    double scalar = pi_term + pb_rho2;  // multiplies -m_b gw
+    if constexpr (Tens::kActive) scalar += (tens.r_of(pi_term) + tens.r_of(pb_rho2)) * tens.f_n(k.w(r), inv_wdp);
+    if constexpr (V::kPi) scalar += visc.pi(vr, mu, 0.5 * (ci + bc[j]), inv_rho_mean);
+    const double ms = -(mb * scalar);
+    double pa0 = ms * gw0, pa1 = ms * gw1, pa2 = ms * gw2;
+    if constexpr (V::kLaminar) {
+      const double lam = mb * visc.laminar(F * r2 * inv_r2_eta2, rhoi + rhob);
+      pa0 += lam * dv0, pa1 += lam * dv1, pa2 += lam * dv2;
+    }
+    if constexpr (V::kSps) {
+      // m_b (tau_a + tau_b) . gw; walls carry tau = 0. Components (xx, xz, zz) in 2D,
+      // (xx, xy, xz, yy, yz, zz) in 3D.
+      double u0 = t0, u1 = t1, u2 = t2, u3 = t3, u4 = t4, u5 = t5;
+      if constexpr (kFluid) {
+        const double* tb = btau + kS * j;
+        u0 += tb[0];
+        if constexpr (kS > 1) u1 += tb[1], u2 += tb[2];
+        if constexpr (kS > 3) u3 += tb[3], u4 += tb[4], u5 += tb[5];
+      }
+      if constexpr (D == 1) {
+        pa0 += mb * u0 * gw0;
+      } else if constexpr (D == 2) {
+        pa0 += mb * (u0 * gw0 + u1 * gw1);
+        pa1 += mb * (u1 * gw0 + u2 * gw1);
+      } else {
+        pa0 += mb * (u0 * gw0 + u1 * gw1 + u2 * gw2);
+        pa1 += mb * (u1 * gw0 + u3 * gw1 + u4 * gw2);
+        pa2 += mb * (u2 * gw0 + u4 * gw1 + u5 * gw2);
+      }
+    }
+    if constexpr (kFluid && Diff::kActive)
+      drho_pair += diff.template term<D>(ia, static_cast<std::uint32_t>(j), dr0, dr1, dr2, rhoi, rhob, F,
+                                         F * r2 * inv_r2_eta2, mb / rhob);
+    drho += drho_pair;
+    acc0 += pa0;
+    if constexpr (D > 1) acc1 += pa1;
+    if constexpr (D > 2) acc2 += pa2;
+    mu_max = std::max(mu_max, std::abs(mu));
+    if constexpr (kXsph) {
+      const double wx = in ? -(mb * k.w(r) * inv_rho_mean) : 0.0;
+      xs0 += wx * dv0;
+      if constexpr (D > 1) xs1 += wx * dv1;
+      if constexpr (D > 2) xs2 += wx * dv2;
+    }
+  }
+  a.drho += drho;
+  a.mu = std::max(a.mu, mu_max);
+  a.acc[0] += acc0, a.acc[1] += acc1, a.acc[2] += acc2;
+  a.xs[0] += xs0, a.xs[1] += xs1, a.xs[2] += xs2;
+}
+
 // kCorrected: the kernel gradient is A_a grad_a W_ab (s.gradient_correction) in the
-// continuity, pressure, artificial-viscosity, tensile and SPS terms. XSPH (eps != 0) is a
-// run-time test per fluid pair: a well-predicted branch, and half the instantiations.
+// continuity, pressure, artificial-viscosity, tensile and SPS terms.
 template <int D, class K, class V, class Diff, class Tens, bool kCorrected>
 void fluid_pass(State<D>& s, const K& k, const V& visc, const Diff& diff, const Tens& tens, double eps) {
   ParticleSet<D>& f = s.fluid;
-  const ParticleSet<D>& w = s.walls;
-  const double support2 = k.support2;
-  const double h = k.h, eta2 = 0.01 * h * h;
   const Vec<D> g = s.gravity;
   const auto n = static_cast<long>(s.fluid_owned());  // halo copies are neighbours only
-  const Vec<D>* fr = f.r.data();
-  const Vec<D>* fv = f.v.data();
-  const double* frho = f.rho.data();
-  const double* fp = f.p_rho2.data();
-  const double* fc = f.c.data();
-  const double* fm = f.m.data();
-  const Vec<D>* wr = w.r.data();
-  const Vec<D>* wv = w.v.data();
-  const double* wrho = w.rho.data();
-  const double* wp = w.p_rho2.data();
-  const double* wc = w.c.data();
-  const double* wm = w.m.data();
-  const SymTensor<D>* ftau = nullptr;  // tau / rho^2 of the fluid (laminar_sps only)
+  const SymTensor<D>* ftau = nullptr;                 // tau / rho^2 of the fluid (laminar_sps only)
   if constexpr (V::kSps) ftau = s.sps_tau.data();
+  const PairSource<D> fluid(f, ftau), walls(s.walls);
   const Mat<D>* corr = nullptr;
   if constexpr (kCorrected) corr = s.gradient_correction.data();
   const bool xsph = eps != 0.0;
-  double max_mu = 0, max_acc2 = 0;
   double inv_wdp = 0;
   if constexpr (Tens::kActive) inv_wdp = 1.0 / k.w(tens.dp);
+  const std::uint32_t* ff = s.fluid_fluid.index.data();
+  const std::uint32_t* fw = s.fluid_walls.index.data();
+  double max_mu = 0, max_acc2 = 0;
 
-    // Dynamic chunks: free-surface particles have fewer neighbours than interior ones.
-    // Each particle is computed alone and the reductions are maxima: same bits for any schedule.
+  // Dynamic chunks: free-surface particles have fewer neighbours than interior ones.
+  // Each particle is computed alone and the reductions are maxima: same bits for any schedule.
 #pragma omp parallel for schedule(dynamic, 128) reduction(max : max_mu, max_acc2)
   for (long i = 0; i < n; ++i) {
-    const Vec<D> ri = fr[i], vi = fv[i];
-    const double rhoi = frho[i], ci = fc[i];
-    const double pi_term = fp[i];
-    double drho = 0, mu_i = 0;
-    Vec<D> acc = Vec<D>::Zero(), xs = Vec<D>::Zero();
-    SymTensor<D> taui;
-    if constexpr (V::kSps) taui = ftau[i];
-    Mat<D> ai;
-    if constexpr (kCorrected) ai = corr[i];
+    PairSums<D> a;
+    a.r0 = f.r[i][0], a.v0 = f.v[i][0];
+    if constexpr (D > 1) a.r1 = f.r[i][1], a.v1 = f.v[i][1];
+    if constexpr (D > 2) a.r2 = f.r[i][2], a.v2 = f.v[i][2];
+    a.rho = f.rho[i];
+    a.c = f.c[i];
+    a.p_rho2 = f.p_rho2[i];
+    if constexpr (kCorrected)
+      for (int d = 0; d < D; ++d)
+        for (int e = 0; e < D; ++e) a.corr[3 * d + e] = corr[i](d, e);  // 3 x 3 layout
+    if constexpr (V::kSps)
+      for (int c = 0; c < kSymComponents<D>; ++c) a.tau[c] = ftau[i][c];
     const auto ui = static_cast<std::uint32_t>(i);
-
-    // One neighbour b, index j in the fluid (kFluid) or the walls; XSPH, density
-    // diffusion and tau_b act between fluid particles only (walls carry tau = 0).
-    auto pair = [&]<bool kFluid>(std::uint32_t j) {
-      const Vec<D>& rb = kFluid ? fr[j] : wr[j];
-      const Vec<D>& vb = kFluid ? fv[j] : wv[j];
-      const double rhob = kFluid ? frho[j] : wrho[j];
-      const double pb_rho2 = kFluid ? fp[j] : wp[j];
-      const double mb = kFluid ? fm[j] : wm[j];
-      const Vec<D> dr = ri - rb;
-      const double r2 = dr.squaredNorm();
-      if (r2 >= support2 || r2 == 0.0) return;
-      const double r = std::sqrt(r2);
-      const double F = k.grad_factor(r);
-      const Vec<D> dv = vi - vb;
-      const double vr = dv.dot(dr);
-      // grad_a W_ab = F r_ab, or A_a F r_ab corrected: `gw` stands for F r_ab in the terms.
-      Vec<D> gw = F * dr;
-      if constexpr (kCorrected) gw = ai * gw;
-      drho += mb * dv.dot(gw);
-      const double mu = h * vr / (r2 + eta2);
-      const double inv_rho_mean = 2.0 / (rhoi + rhob);
-      double tensile = 0;
-      if constexpr (Tens::kActive) tensile = (tens.r_of(pi_term) + tens.r_of(pb_rho2)) * tens.f_n(k.w(r), inv_wdp);
-      if constexpr (V::kPi) {
-        const double cb = kFluid ? fc[j] : wc[j];
-        const double pib = visc.pi(vr, mu, 0.5 * (ci + cb), inv_rho_mean);
-        acc -= (mb * (pi_term + pb_rho2 + pib + tensile)) * gw;
-      } else {
-        acc -= (mb * (pi_term + pb_rho2 + tensile)) * gw;
-      }
-      if constexpr (V::kLaminar) acc += (mb * visc.laminar(F * r2 / (r2 + eta2), rhoi + rhob)) * dv;
-      if constexpr (V::kSps) {
-        if constexpr (kFluid)
-          acc += mb * sym_mul<D>(taui + ftau[j], gw);
-        else
-          acc += mb * sym_mul<D>(taui, gw);
-      }
-      mu_i = std::max(mu_i, std::abs(mu));
-      if constexpr (kFluid) {
-        if (xsph) xs -= (mb * k.w(r) * inv_rho_mean) * dv;
-      }
-      if constexpr (kFluid && Diff::kActive)
-        drho += diff.template term<D>(ui, j, dr, rhoi, rhob, F, F * r2 / (r2 + eta2), mb / rhob);
-    };
-
-    const std::uint32_t* ff = s.fluid_fluid.index.data();
-    for (std::uint32_t q = s.fluid_fluid.begin(i), e = s.fluid_fluid.end(i); q < e; ++q)
-      pair.template operator()<true>(ff[q]);
-    const std::uint32_t* fw = s.fluid_walls.index.data();
-    for (std::uint32_t q = s.fluid_walls.begin(i), e = s.fluid_walls.end(i); q < e; ++q)
-      pair.template operator()<false>(fw[q]);
-
-    acc += g;
-    f.drhodt[i] = drho;
+    const std::uint32_t fb = s.fluid_fluid.begin(i), wb = s.fluid_walls.begin(i);
+    const std::uint32_t nf = s.fluid_fluid.end(i) - fb, nw = s.fluid_walls.end(i) - wb;
+    if (xsph)
+      add_pairs<D, K, V, Diff, Tens, kCorrected, true, true>(k, visc, diff, tens, inv_wdp, ui, a, fluid, ff + fb, nf);
+    else
+      add_pairs<D, K, V, Diff, Tens, kCorrected, true, false>(k, visc, diff, tens, inv_wdp, ui, a, fluid, ff + fb, nf);
+    add_pairs<D, K, V, Diff, Tens, kCorrected, false, false>(k, visc, diff, tens, inv_wdp, ui, a, walls, fw + wb, nw);
+    Vec<D> acc, drdt;
+    for (int d = 0; d < D; ++d) {
+      acc[d] = a.acc[d] + g[d];
+      drdt[d] = xsph ? f.v[i][d] + eps * a.xs[d] : f.v[i][d];
+    }
+    f.drhodt[i] = a.drho;
     f.dvdt[i] = acc;
-    f.drdt[i] = xsph ? Vec<D>(vi + eps * xs) : vi;
-    max_mu = std::max(max_mu, mu_i);
+    f.drdt[i] = drdt;
+    max_mu = std::max(max_mu, a.mu);
     max_acc2 = std::max(max_acc2, acc.squaredNorm());
   }
   s.max_mu = max_mu;

@@ -157,7 +157,7 @@ int run_dimension(const Scene& scene, const std::filesystem::path& dir, bool pro
           {"kernel_correction",
            fmt::format("{} particle evaluations with L = I (too few neighbours)", s.correction_fallbacks)});
     if (s.fluid.size()) {
-      const double listed = static_cast<double>(s.fluid_fluid.index.size() + s.fluid_walls.index.size());
+      const double listed = static_cast<double>(s.fluid_fluid.offset.back() + s.fluid_walls.offset.back());
       summary.notes.push_back(
           {"neighbour_list",
            fmt::format("{:.1f} listed neighbours per fluid particle (support + skin {:.3g} m), {} bytes of lists",

@@ -21,12 +21,13 @@
 
 namespace sph {
 
-// term<D>(i, j, r_ab, rho_a, rho_b, F, F r^2 / (r^2 + eta^2), V_b) -> contribution to drho_a/dt.
+// term<D>(i, j, r_ab (three components, those beyond D zero), rho_a, rho_b, F,
+// F r^2 / (r^2 + eta^2), V_b) -> contribution to drho_a/dt. Called inside the vectorised
+// pair loop (core/physics/rhs.hpp): scalars in, scalar out, no branches.
 struct NoDiffusion {
   static constexpr bool kActive = false, kGradient = false;
   template <int D>
-  double term(std::uint32_t, std::uint32_t, const Eigen::Matrix<double, D, 1>&, double, double, double, double,
-              double) const {
+  double term(std::uint32_t, std::uint32_t, double, double, double, double, double, double, double, double) const {
     return 0.0;
   }
 };
@@ -35,8 +36,8 @@ struct MolteniDiffusion {
   static constexpr bool kActive = true, kGradient = false;
   double coef = 0;  // 2 delta h c0, m^2/s
   template <int D>
-  double term(std::uint32_t, std::uint32_t, const Eigen::Matrix<double, D, 1>&, double rho_a, double rho_b, double,
-              double f_r2, double vol_b) const {
+  double term(std::uint32_t, std::uint32_t, double, double, double, double rho_a, double rho_b, double, double f_r2,
+              double vol_b) const {
     return coef * (rho_a - rho_b) * f_r2 * vol_b;
   }
 };
@@ -46,10 +47,11 @@ struct FourtakasDiffusion {
   double coef = 0;        // 2 delta h c0, m^2/s
   double rho0_g_c02 = 0;  // rho0 g / c0^2, kg/m^4
   template <int D>
-  double term(std::uint32_t, std::uint32_t, const Eigen::Matrix<double, D, 1>& dr, double rho_a, double rho_b, double,
+  double term(std::uint32_t, std::uint32_t, double dr0, double dr1, double dr2, double rho_a, double rho_b, double,
               double f_r2, double vol_b) const {
     // (rho_a - rho_b) - (rho_a^H - rho_b^H), rho_b^H - rho_a^H = rho0 g (z_a - z_b) / c0^2.
-    return coef * ((rho_a - rho_b) + rho0_g_c02 * dr[D - 1]) * f_r2 * vol_b;
+    const double dz = D == 1 ? dr0 : (D == 2 ? dr1 : dr2);
+    return coef * ((rho_a - rho_b) + rho0_g_c02 * dz) * f_r2 * vol_b;
   }
 };
 
@@ -59,11 +61,14 @@ struct AntuonoDiffusion {
   double min_rcond = 1e-3;           // L_a = I below this LDLT pivot ratio
   const double* gradient = nullptr;  // <grad rho>^L per fluid particle (D values), set by the pass
   template <int D>
-  double term(std::uint32_t i, std::uint32_t j, const Eigen::Matrix<double, D, 1>& dr, double rho_a, double rho_b,
+  double term(std::uint32_t i, std::uint32_t j, double dr0, double dr1, double dr2, double rho_a, double rho_b,
               double F, double f_r2, double vol_b) const {
-    using V = Eigen::Matrix<double, D, 1>;
-    const V gsum = Eigen::Map<const V>(gradient + D * i) + Eigen::Map<const V>(gradient + D * j);
-    return coef * vol_b * ((rho_a - rho_b) * f_r2 - 0.5 * F * gsum.dot(dr));
+    const double* gi = gradient + D * i;
+    const double* gj = gradient + D * j;
+    double gsum_dr = (gi[0] + gj[0]) * dr0;
+    if constexpr (D > 1) gsum_dr += (gi[1] + gj[1]) * dr1;
+    if constexpr (D > 2) gsum_dr += (gi[2] + gj[2]) * dr2;
+    return coef * vol_b * ((rho_a - rho_b) * f_r2 - 0.5 * F * gsum_dr);
   }
 };
 

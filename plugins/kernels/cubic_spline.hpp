@@ -4,6 +4,7 @@
 //   W = alpha_D 1/4 (2 - q)^3             for 1 <= q < 2,
 //   alpha_D = 2/(3h) (1D), 10/(7 pi h^2) (2D), 1/(pi h^3) (3D).
 // grad_a W_ab = F r_ab, F = alpha_D (-3 + 9/4 q) / h^2 (q < 1), -3/4 alpha_D (2 - q)^2 / (q h^2).
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -30,17 +31,14 @@ struct CubicSplineKernel {
 
   double w(double r) const {
     const double q = r * inv_h;
-    if (q >= 2.0) return 0.0;
-    if (q < 1.0) return norm * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
-    const double t = 2.0 - q;
-    return norm * 0.25 * t * t * t;
+    const double t = std::max(0.0, 2.0 - q);
+    return q < 1.0 ? norm * (1.0 - 1.5 * q * q + 0.75 * q * q * q) : norm * 0.25 * t * t * t;
   }
   double grad_factor(double r) const {
     const double q = r * inv_h;
-    if (q >= 2.0) return 0.0;
-    if (q < 1.0) return norm * (-3.0 + 2.25 * q) * inv_h * inv_h;
-    const double t = 2.0 - q;
-    return -0.75 * norm * t * t / q * inv_h * inv_h;
+    const double t = std::max(0.0, 2.0 - q);
+    const double outer = -0.75 * norm * t * t / std::max(q, 1.0) * inv_h * inv_h;
+    return q < 1.0 ? norm * (-3.0 + 2.25 * q) * inv_h * inv_h : outer;
   }
 };
 

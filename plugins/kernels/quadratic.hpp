@@ -4,6 +4,7 @@
 //   alpha_D = 1/h (1D; the thesis prints 3/(4h)), 2/(pi h^2) (2D), 5/(4 pi h^3) (3D).
 // grad_a W_ab = F r_ab, F = alpha_D (3/8 - 3/(4q)) / h^2: the kernel has a cusp at
 // r = 0, where the pair loops skip the self term.
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -34,8 +35,8 @@ struct QuadraticKernel {
   }
   double grad_factor(double r) const {
     const double q = r * inv_h;
-    if (q >= 2.0 || q <= 0.0) return 0.0;
-    return norm * (0.375 - 0.75 / q) * inv_h * inv_h;
+    const double f = norm * (0.375 - 0.75 / std::max(q, 1e-300)) * inv_h * inv_h;
+    return q >= 2.0 || q <= 0.0 ? 0.0 : f;
   }
 };
 

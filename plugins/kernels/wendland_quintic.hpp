@@ -4,6 +4,7 @@
 //   alpha_D = 3/(4h) (1D), 7/(4 pi h^2) (2D), 21/(16 pi h^3) (3D).
 // Gradient: grad_a W_ab = F(r) r_ab with F = -5 alpha_D / h^2 (1 - q/2)^3, finite at r = 0.
 // h in m; W in 1/m^D.
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -31,8 +32,7 @@ struct WendlandQuintic {
   // W(r).
   double w(double r) const {
     const double q = r * inv_h;
-    if (q >= 2.0) return 0.0;
-    const double t = 1.0 - 0.5 * q;
+    const double t = std::max(0.0, 1.0 - 0.5 * q);  // zero beyond the support, without a branch
     const double t2 = t * t;
     return norm * t2 * t2 * (2.0 * q + 1.0);
   }
@@ -40,8 +40,7 @@ struct WendlandQuintic {
   // F(r) such that grad_a W_ab = F r_ab.
   double grad_factor(double r) const {
     const double q = r * inv_h;
-    if (q >= 2.0) return 0.0;
-    const double t = 1.0 - 0.5 * q;
+    const double t = std::max(0.0, 1.0 - 0.5 * q);
     return -5.0 * norm * inv_h * inv_h * t * t * t;
   }
 };

@@ -16,8 +16,8 @@ struct ArtificialViscosity {
   // Pi_ab given v_ab . r_ab, mu_ab (computed once per pair by the loop, which also
   // needs it for the time step), the pair mean of c and the inverse pair mean of rho.
   double pi(double vr, double mu, double c_mean, double inv_rho_mean) const {
-    if (vr >= 0.0) return 0.0;
-    return (-alpha * c_mean * mu + beta * mu * mu) * inv_rho_mean;
+    const double pi = (-alpha * c_mean * mu + beta * mu * mu) * inv_rho_mean;
+    return vr < 0.0 ? pi : 0.0;  // a select, not a branch: the pair loop vectorises
   }
 };
 
