@@ -91,7 +91,8 @@ class Simulation final : private Stepper<D> {
   void rhs(State<D>& s) override;
   void derive(State<D>& s) override;
   void sort_neighbours();  // also builds the periodic halo
-  void drop_halo();        // end of step: halo copies dropped, positions wrapped into the period
+  bool lists_still_hold(double step_skin) const;
+  void drop_halo();  // end of step: halo copies dropped, positions wrapped into the period
   void remove_lost_particles();
   void check_health() const;
 
@@ -100,6 +101,10 @@ class Simulation final : private Stepper<D> {
   State<D> s_;
   double support_ = 0;
   double dt_ = 0;
+  // Neighbour lists kept over several steps (sort_neighbours): the positions of both sets
+  // when they were built; empty while the lists are rebuilt every step (periodic axes,
+  // shifting) or after particles were removed.
+  VecArray<D> fluid_r_built_, wall_r_built_;
   std::string dt_criterion_;
 };
 

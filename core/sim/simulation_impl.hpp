@@ -179,26 +179,57 @@ void Simulation<D>::derive(State<D>& s) {
   }
 }
 
+// True if the lists built at fluid_r_built_ / wall_r_built_ still hold every pair that can
+// come within the support during the coming step: no two particles have closed in by more
+// than the skin less the step's own allowance. Exact (the displacements themselves, not a
+// bound from the largest speed), so any motion counts: integrators, XSPH, a test's edits.
+template <int D>
+bool Simulation<D>::lists_still_hold(double step_skin) const {
+  if (fluid_r_built_.size() != s_.fluid.size() || wall_r_built_.size() != s_.walls.size()) return false;
+  auto max_move2 = [](const VecArray<D>& now, const VecArray<D>& then) {
+    const auto n = static_cast<long>(now.size());
+    double m2 = 0;
+#pragma omp parallel for schedule(static) reduction(max : m2)
+    for (long i = 0; i < n; ++i) m2 = std::max(m2, (now[i] - then[i]).squaredNorm());
+    return m2;
+  };
+  const double moved = std::sqrt(std::max(max_move2(s_.fluid.r, fluid_r_built_), max_move2(s_.walls.r, wall_r_built_)));
+  return 2.0 * moved + step_skin < s_.skin;
+}
+
 template <int D>
 void Simulation<D>::sort_neighbours() {
   ParticleSet<D>& f = s_.fluid;
-  Vec<D> lo = Vec<D>::Constant(std::numeric_limits<double>::infinity());
-  Vec<D> hi = -lo;
+  const auto n_fluid = static_cast<long>(f.size());
   double vmax2 = 0, amax2 = 0;
-  for (std::size_t i = 0; i < f.size(); ++i) {
-    lo = lo.cwiseMin(f.r[i]);
-    hi = hi.cwiseMax(f.r[i]);
+#pragma omp parallel for schedule(static) reduction(max : vmax2, amax2)
+  for (long i = 0; i < n_fluid; ++i) {
     vmax2 = std::max({vmax2, f.v[i].squaredNorm(), f.drdt[i].squaredNorm()});
     amax2 = std::max(amax2, f.dvdt[i].squaredNorm());
   }
-  if (f.size() == 0) lo = hi = Vec<D>::Zero();
-  // Skin: twice the largest displacement a particle can make in the coming step
+  // Step skin: twice the largest displacement a particle can make in the coming step
   // (velocity plus what the acceleration adds), with a 50% margin; so a pair that
   // comes within the support during the step is in the list built now.
   const double dt = dt_ > 0 ? dt_ : 0.0;
-  s_.skin = std::max(0.01 * support_, 3.0 * dt * (std::sqrt(vmax2) + dt * std::sqrt(amax2)));
-  const double radius = support_ + s_.skin;
+  const double step_skin = std::max(0.01 * support_, 3.0 * dt * (std::sqrt(vmax2) + dt * std::sqrt(amax2)));
   const bool periodic = s_.periodic.any();
+  // Lists kept over steps (Verlet lists): built with a skin of kReusedSkin x support, and
+  // rebuilt (with the cell sort) once the particles have used it up, every 5-20 steps in a
+  // dam break. Not with periodic halos (dropped and rebuilt every step) or shifting (whose
+  // bound is a share of the step skin). kReusedSkin trades list length (x 1.21 entries in
+  // 2D, 1.33 in 3D) against rebuilds: docs/performance.md.
+  constexpr double kReusedSkin = 0.1;
+  const bool reuse = !periodic && !model_.shifting->active();
+  if (reuse && lists_still_hold(step_skin)) return;
+  s_.skin = reuse ? std::max(step_skin, kReusedSkin * support_) : step_skin;
+  const double radius = support_ + s_.skin;
+  Vec<D> lo = Vec<D>::Constant(std::numeric_limits<double>::infinity());
+  Vec<D> hi = -lo;
+  for (const Vec<D>& x : f.r) {
+    lo = lo.cwiseMin(x);
+    hi = hi.cwiseMax(x);
+  }
+  if (f.size() == 0) lo = hi = Vec<D>::Zero();
   for (int d = 0; d < D && periodic; ++d) {
     if (!s_.periodic.axis[static_cast<std::size_t>(d)]) continue;
     if (!(2.0 * radius < s_.periodic.length[d]))
@@ -219,11 +250,17 @@ void Simulation<D>::sort_neighbours() {
   NeighbourList& no_walls = in_pairs ? s_.fluid_repulsive : s_.fluid_walls;
   no_walls.offset.assign(f.size() + 1, 0);
   no_walls.index.clear();
+  fluid_r_built_.clear();
+  wall_r_built_.clear();
   if (!periodic) {
     build_neighbour_list(s_.grid, f.r, f.size(), f.r, s_.fluid_cells, radius, s_.fluid_fluid);
     build_neighbour_list(s_.grid, f.r, f.size(), s_.walls.r, s_.wall_cells, radius, to_walls);
     if (walls_evolve)
       build_neighbour_list(s_.grid, s_.walls.r, s_.wall_cells.binned, f.r, s_.fluid_cells, radius, s_.wall_fluid);
+    if (reuse) {
+      fluid_r_built_ = f.r;
+      wall_r_built_ = s_.walls.r;
+    }
     return;
   }
   // Own particles stay in cell order (they were just gathered); the copies join the
