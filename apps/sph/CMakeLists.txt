@@ -1,4 +1,4 @@
-add_executable(sph main.cpp)
+add_executable(sph main.cpp bench.cpp)
 target_link_libraries(sph PRIVATE sph_core CLI11::CLI11)
 # The installed command finds libsph.so next to it (bin/../lib).
 set_target_properties(sph PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")

@@ -7,6 +7,7 @@
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 
+#include "apps/sph/bench.hpp"
 #include "core/config/errors.hpp"
 #include "core/registry/plugin_loader.hpp"
 #include "core/registry/registry.hpp"
@@ -62,6 +63,19 @@ int main(int argc, char** argv) {
   plugins->add_option("--load", libraries, "also the plugins of this library (.so); repeat for more")
       ->allow_extra_args(false);
 
+  sph::BenchOptions bench_opt;
+  auto* bench = app.add_subcommand(
+      "bench", "particle-steps per second and the time split of a scene, scaled to given particle counts");
+  bench->add_option("scene", bench_opt.scene_file, "scene YAML file")->required();
+  bench->add_option("--set", bench_opt.sets, "override a scene key (before scaling)")->take_all();
+  bench
+      ->add_option("-n,--particles", bench_opt.particles,
+                   "particle counts (fluid + walls) to scale dx to, e.g. -n 5000 20000; default: the scene's")
+      ->delimiter(',');
+  bench->add_option("-t,--threads", bench_opt.threads, "OpenMP thread counts, e.g. -t 1,2 (default)")->delimiter(',');
+  bench->add_option("--warmup", bench_opt.warmup, "steps before timing (default 20)");
+  bench->add_option("--steps", bench_opt.steps, "steps timed (default 200)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -88,6 +102,7 @@ int main(int argc, char** argv) {
       print_plugins(reg, slot);
       return 0;
     }
+    if (*bench) return sph::run_bench(bench_opt);
     const sph::Scene scene = sph::load_scene(scene_file, sets);
     if (*check) {
       fmt::print("# {} is valid. Resolved scene (defaults filled in):\n{}", scene_file, scene.resolved_text());

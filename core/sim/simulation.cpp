@@ -121,6 +121,7 @@ int run_dimension(const Scene& scene, const std::filesystem::path& dir, bool pro
   int frame_no = 0;
   double last_frame_t = -1;
   auto write_series = [&] {
+    PhaseTimer timer(sim.times().output);
     const Measurements m = sim.measure();
     series << fmt::format("{:.9g},{:.6g},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g},{:.6g},{:.6g},{:.6g},{:.4g},{},{}\n",
                           s.t, sim.last_dt(), s.step, m.kinetic, m.potential, m.thermal,
@@ -129,6 +130,7 @@ int run_dimension(const Scene& scene, const std::filesystem::path& dir, bool pro
   };
   auto write_frame = [&] {
     if (!scene.write_frames) return;
+    PhaseTimer timer(sim.times().output);
     const std::string name = fmt::format("frames/frame_{:05d}.vtu", frame_no++);
     io::write_vtu(dir / name, make_frame(s, scene.output_fields));
     pvd.add(s.t, name);
@@ -147,6 +149,7 @@ int run_dimension(const Scene& scene, const std::filesystem::path& dir, bool pro
                                             ? static_cast<double>(summary.fluid_particles + summary.wall_particles) *
                                                   static_cast<double>(s.step) / summary.wall_seconds
                                             : 0.0;
+    summary.notes.push_back({"time_split", describe(sim.times(), summary.wall_seconds)});
     if (const std::string rep = sim.model().filter->report(); !rep.empty()) summary.notes.push_back({"filter", rep});
     if (const std::string rep = sim.model().shifting->report(); !rep.empty()) {
       summary.notes.push_back({"shifting", rep});

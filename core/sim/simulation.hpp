@@ -11,6 +11,7 @@
 #include "core/io/run_summary.hpp"
 #include "core/physics/slots.hpp"
 #include "core/scene/scene.hpp"
+#include "core/sim/phase_times.hpp"
 #include "core/sim/state.hpp"
 #include "plugins/diffusion/density_diffusion.hpp"
 #include "plugins/tensile/tensile_correction.hpp"
@@ -85,6 +86,9 @@ class Simulation final : private Stepper<D> {
   const Model<D>& model() const { return model_; }
   const Scene& scene() const { return scene_; }
   const std::string& last_dt_criterion() const { return dt_criterion_; }
+  // Wall time by phase since construction (the output phase is run_scene's to add).
+  PhaseTimes& times() { return times_; }
+  const PhaseTimes& times() const { return times_; }
   double last_dt() const { return dt_; }
 
  private:
@@ -105,6 +109,7 @@ class Simulation final : private Stepper<D> {
   // when they were built; empty while the lists are rebuilt every step (periodic axes,
   // shifting) or after particles were removed.
   VecArray<D> fluid_r_built_, wall_r_built_;
+  PhaseTimes times_;
   std::string dt_criterion_;
 };
 

@@ -152,6 +152,7 @@ Simulation<D>::Simulation(const Scene& scene) : scene_(scene) {
 
 template <int D>
 void Simulation<D>::rhs(State<D>& s) {
+  PhaseTimer timer(times_.rhs);
   compute_rhs<D>(s, model_.kernel, model_.viscosity, model_.diffusion, model_.tensile, model_.xsph,
                  model_.boundary->walls_evolve_density(s), model_.correction, model_.riemann);
   model_.boundary->add_wall_forces(s);
@@ -160,6 +161,7 @@ void Simulation<D>::rhs(State<D>& s) {
 
 template <int D>
 void Simulation<D>::derive(State<D>& s) {
+  PhaseTimer timer(times_.derive);
   model_.boundary->after_update(s, model_.kernel);
   if (s.mass_field != State<D>::kNoField) s.fluid.m = s.fluid.extra[s.mass_field];
   model_.density->update(s, model_.kernel);
@@ -221,6 +223,7 @@ void Simulation<D>::sort_neighbours() {
   constexpr double kReusedSkin = 0.1;
   const bool reuse = !periodic && !model_.shifting->active();
   if (reuse && lists_still_hold(step_skin)) return;
+  ++times_.list_builds;
   s_.skin = reuse ? std::max(step_skin, kReusedSkin * support_) : step_skin;
   const double radius = support_ + s_.skin;
   Vec<D> lo = Vec<D>::Constant(std::numeric_limits<double>::infinity());
@@ -340,21 +343,36 @@ void Simulation<D>::check_health() const {
 
 template <int D>
 void Simulation<D>::advance() {
-  sort_neighbours();
-  model_.integrator->step(s_, dt_, *this);
+  {
+    PhaseTimer timer(times_.neighbours);
+    sort_neighbours();
+  }
+  {
+    // The integrator's own share: its step less the right-hand sides and derive() within it.
+    const double inner = times_.rhs + times_.derive, start = omp_get_wtime();
+    model_.integrator->step(s_, dt_, *this);
+    times_.integration += (omp_get_wtime() - start) - (times_.rhs + times_.derive - inner);
+  }
   s_.t += dt_;
   ++s_.step;
   // Shifting moves particles within the step's lists (its bound keeps them valid), before
   // the filter; derive() then refreshes the halo and a summation density.
   if (model_.shifting->active()) {
-    model_.shifting->apply(s_, model_.kernel, dt_);
+    {
+      PhaseTimer timer(times_.shifting);
+      model_.shifting->apply(s_, model_.kernel, dt_);
+    }
     derive(s_);
   }
   const long every = model_.filter->every();
   if (every > 0 && s_.step % every == 0) {
-    model_.filter->apply(s_, model_.kernel);
+    {
+      PhaseTimer timer(times_.filter);
+      model_.filter->apply(s_, model_.kernel);
+    }
     derive(s_);
   }
+  PhaseTimer timer(times_.step_control);
   drop_halo();
   remove_lost_particles();
   const TimeStepChoice next = model_.time_step->next(s_);
