@@ -1,14 +1,11 @@
 #pragma once
-// Per-step neighbour lists (CSR): for each query particle i, the indices of the
-// particles of one set within `radius` = support + skin, in cell order. Built once per
-// step from the cell grid, then read by both right-hand sides of the predictor-corrector
-// (and any other pass), which still test r < support: the skin covers the relative
-// motion of two particles during the step, so no pair that comes within the support
-// before the next rebuild is missed. Building costs the candidate tests of one cell
-// sweep; each pass over the list then visits ~1.2x the true neighbours instead of the
-// ~3x candidates of the 3^D cells. 4 bytes per neighbour.
-// Deterministic for any thread count: each thread lists a contiguous chunk of queries
-// and the chunks are concatenated in order.
+// Neighbour lists (CSR): for each query particle i, the indices of the particles of one
+// set within `radius` = support + skin, in cell order. Built from the cell grid and kept
+// over steps (Verlet lists, core/sim/simulation_impl.hpp: rebuilt once the particles have
+// moved far enough to use up the skin), read by every right-hand side and pass, which
+// still test r < support. Each pass over a list visits ~1.2x the true neighbours instead
+// of the ~3x candidates of the 3^D cells. 4 bytes per neighbour.
+// Deterministic for any thread count: a query's list is in cell order whoever builds it.
 #include <omp.h>
 
 #include <algorithm>
@@ -30,68 +27,64 @@ struct NeighbourList {
   std::uint32_t begin(std::size_t i) const { return offset[i]; }
   std::uint32_t end(std::size_t i) const { return offset[i + 1]; }
   std::size_t bytes() const { return (offset.capacity() + index.capacity()) * sizeof(std::uint32_t); }
-
-  // Per-thread buffers kept between builds (they only grow): no allocation per step.
-  std::vector<std::vector<std::uint32_t>> chunk_buffer;
-  std::vector<std::size_t> chunk_begin, chunk_used;
 };
 
 namespace detail {
 
+// Two passes over the candidates of the 3^D cells around each query: one counts the
+// neighbours (the offsets, by a prefix sum), one writes them in place. No per-thread
+// copy of the lists: the memory is the lists themselves (docs/performance.md), for twice
+// the distance tests of one pass, paid only when the lists are rebuilt.
 template <int D, bool kMapped>
 void build_neighbour_list(const CellGrid<D>& grid, const VecArray<D>& query, std::size_t nquery, const VecArray<D>& set,
                           const typename CellGrid<D>::Index& cells, double radius, NeighbourList& out,
                           const std::uint32_t* map) {
   const double r2max = radius * radius;
   out.offset.assign(nquery + 1, 0);
-  auto& chunks = out.chunk_buffer;
-  auto& chunk_begin = out.chunk_begin;
-  auto& chunk_used = out.chunk_used;
-  const auto max_threads = static_cast<std::size_t>(omp_get_max_threads());
-  if (chunks.size() < max_threads) chunks.resize(max_threads);
-  chunk_begin.assign(max_threads + 1, nquery);
-  chunk_used.assign(max_threads, 0);
+  const auto nq = static_cast<long>(nquery);
+  // Branch-free compaction of the candidates of query i into dst (room for all of them):
+  // every candidate is written, the kept ones advance the end. About a third of the
+  // candidates are kept, so an `if` would mispredict often. Returns the count kept.
+  auto compact = [&](long i, std::uint32_t* dst) {
+    const Vec<D> xi = query[static_cast<std::size_t>(i)];
+    std::uint32_t kept = 0;
+    for (const auto& rg : grid.ranges(xi, cells))
+      for (std::uint32_t q = rg.begin; q < rg.end; ++q) {
+        std::uint32_t j = q;
+        if constexpr (kMapped) j = map[q];
+        dst[kept] = j;
+        kept += (xi - set[j]).squaredNorm() < r2max ? 1u : 0u;
+      }
+    return kept;
+  };
+  auto candidates = [&](long i) {
+    std::size_t c = 0;
+    for (const auto& rg : grid.ranges(query[static_cast<std::size_t>(i)], cells)) c += rg.end - rg.begin;
+    return c;
+  };
 #pragma omp parallel
   {
-    const auto nt = static_cast<std::size_t>(omp_get_num_threads());
-    const auto t = static_cast<std::size_t>(omp_get_thread_num());
-    const std::size_t lo = nquery * t / nt, hi = nquery * (t + 1) / nt;
-    chunk_begin[t] = lo;
-    auto& mine = chunks[t];
-    std::size_t used = 0;
-    for (std::size_t i = lo; i < hi; ++i) {
-      const Vec<D> xi = query[i];
-      const auto ranges = grid.ranges(xi, cells);
-      std::size_t candidates = 0;
-      for (const auto& rg : ranges) candidates += rg.end - rg.begin;
-      if (mine.size() < used + candidates) mine.resize(2 * (used + candidates));
-      // Branch-free compaction: every candidate is written, kept ones advance the end.
-      // About a third of the candidates are kept, so an `if` would mispredict often.
-      std::uint32_t* dst = mine.data() + used;
-      for (const auto& rg : ranges)
-        for (std::uint32_t q = rg.begin; q < rg.end; ++q) {
-          std::uint32_t j = q;
-          if constexpr (kMapped) j = map[q];
-          *dst = j;
-          dst += (xi - set[j]).squaredNorm() < r2max ? 1 : 0;
-        }
-      used = static_cast<std::size_t>(dst - mine.data());
-      out.offset[i + 1] = static_cast<std::uint32_t>(used);  // local count, fixed below
+    std::vector<std::uint32_t> scratch;  // one query's candidates
+#pragma omp for schedule(static)
+    for (long i = 0; i < nq; ++i) {
+      const std::size_t c = candidates(i);
+      if (scratch.size() < c + 1) scratch.resize(2 * c + 1);
+      out.offset[static_cast<std::size_t>(i) + 1] = compact(i, scratch.data());
     }
-    chunk_used[t] = used;
-#pragma omp barrier
 #pragma omp single
     {
-      std::size_t total = 0;
-      for (std::size_t c = 0; c < nt; ++c) {
-        const std::size_t lo_c = chunk_begin[c], hi_c = c + 1 < nt ? chunk_begin[c + 1] : nquery;
-        for (std::size_t i = lo_c; i < hi_c; ++i) out.offset[i + 1] += static_cast<std::uint32_t>(total);
-        total += chunk_used[c];
-      }
+      for (std::size_t i = 0; i < nquery; ++i) out.offset[i + 1] += out.offset[i];
+      const std::size_t total = out.offset[nquery];
       out.index.resize(total + NeighbourList::kPadding);
       std::fill(out.index.begin() + static_cast<long>(total), out.index.end(), 0u);  // 0: valid in a non-empty set
     }
-    std::copy(mine.begin(), mine.begin() + static_cast<long>(used), out.index.begin() + out.offset[lo]);
+#pragma omp for schedule(static)
+    for (long i = 0; i < nq; ++i) {
+      const std::size_t c = candidates(i);
+      if (scratch.size() < c + 1) scratch.resize(2 * c + 1);
+      const std::uint32_t kept = compact(i, scratch.data());
+      std::copy(scratch.data(), scratch.data() + kept, out.index.data() + out.offset[static_cast<std::size_t>(i)]);
+    }
   }
 }
 

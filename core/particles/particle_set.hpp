@@ -100,6 +100,11 @@ struct ParticleSet {
     gather_field(drdt, order);
     gather_field(drhodt, order);
     for (auto& e : extra) gather_field(e, order);
+    // The scratch is released, not kept: sorts come only with the (infrequent) list
+    // rebuilds, and three idle arrays would cost 28 bytes per particle in 2D.
+    std::vector<double>().swap(scratch_real_);
+    std::vector<std::uint32_t>().swap(scratch_id_);
+    VecArray<D>().swap(scratch_vec_);
   }
 
   // Bytes held per particle (capacity, all fields): written in docs/performance.md.
@@ -111,7 +116,7 @@ struct ParticleSet {
 
  private:
   // Gathers into a scratch buffer of the same type and swaps: the old storage becomes
-  // the scratch for the next field, so a step allocates nothing.
+  // the scratch for the next field of that type, one allocation per type and sort.
   template <class T>
   void gather_field(std::vector<T>& f, const std::vector<std::uint32_t>& order) {
     std::vector<T>& tmp = scratch<T>();
