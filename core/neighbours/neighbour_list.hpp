@@ -9,9 +9,11 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
+#include "core/config/errors.hpp"
 #include "core/neighbours/cell_grid.hpp"
 
 namespace sph {
@@ -30,6 +32,35 @@ struct NeighbourList {
 };
 
 namespace detail {
+
+// |x - y|^2 with explicit fused multiply-adds: the counting pass (vectorised) and the
+// writing pass (scalar) must agree bit for bit on every candidate at the radius, or a
+// list would overrun its slot; left to itself the compiler may contract one and not the other.
+template <int D>
+inline double distance2(const double* x, const double* y) {
+  const double d0 = x[0] - y[0];
+  double r2 = d0 * d0;
+  if constexpr (D > 1) r2 = std::fma(x[1] - y[1], x[1] - y[1], r2);
+  if constexpr (D > 2) r2 = std::fma(x[2] - y[2], x[2] - y[2], r2);
+  return r2;
+}
+
+// How many of the particles [begin, end) of the cell order (set[map[q]] if kMapped, else
+// set[q]; positions as D consecutive doubles) lie within sqrt(r2max) of x. A pure count:
+// it vectorises (contiguous loads when not mapped), unlike the compaction that follows.
+template <int D, bool kMapped>
+std::uint32_t count_within(const double* x, const double* set, const std::uint32_t* map, std::uint32_t begin,
+                           std::uint32_t end, double r2max) {
+  double xl[3] = {x[0], D > 1 ? x[1] : 0.0, D > 2 ? x[2] : 0.0};
+  std::uint32_t count = 0;
+#pragma omp simd reduction(+ : count)
+  for (std::uint32_t q = begin; q < end; ++q) {
+    std::size_t j = q;
+    if constexpr (kMapped) j = map[q];
+    count += distance2<D>(xl, set + D * j) < r2max ? 1u : 0u;
+  }
+  return count;
+}
 
 // Two passes over the candidates of the 3^D cells around each query: one counts the
 // neighbours (the offsets, by a prefix sum), one writes them in place. No per-thread
@@ -53,7 +84,7 @@ void build_neighbour_list(const CellGrid<D>& grid, const VecArray<D>& query, std
         std::uint32_t j = q;
         if constexpr (kMapped) j = map[q];
         dst[kept] = j;
-        kept += (xi - set[j]).squaredNorm() < r2max ? 1u : 0u;
+        kept += distance2<D>(xi.data(), set[j].data()) < r2max ? 1u : 0u;
       }
     return kept;
   };
@@ -62,14 +93,17 @@ void build_neighbour_list(const CellGrid<D>& grid, const VecArray<D>& query, std
     for (const auto& rg : grid.ranges(query[static_cast<std::size_t>(i)], cells)) c += rg.end - rg.begin;
     return c;
   };
+  bool disagree = false;
 #pragma omp parallel
   {
     std::vector<std::uint32_t> scratch;  // one query's candidates
 #pragma omp for schedule(static)
     for (long i = 0; i < nq; ++i) {
-      const std::size_t c = candidates(i);
-      if (scratch.size() < c + 1) scratch.resize(2 * c + 1);
-      out.offset[static_cast<std::size_t>(i) + 1] = compact(i, scratch.data());
+      const double* xi = query[static_cast<std::size_t>(i)].data();
+      std::uint32_t count = 0;
+      for (const auto& rg : grid.ranges(query[static_cast<std::size_t>(i)], cells))
+        count += count_within<D, kMapped>(xi, set.data()->data(), map, rg.begin, rg.end, r2max);
+      out.offset[static_cast<std::size_t>(i) + 1] = count;
     }
 #pragma omp single
     {
@@ -83,9 +117,16 @@ void build_neighbour_list(const CellGrid<D>& grid, const VecArray<D>& query, std
       const std::size_t c = candidates(i);
       if (scratch.size() < c + 1) scratch.resize(2 * c + 1);
       const std::uint32_t kept = compact(i, scratch.data());
+      if (kept != out.offset[static_cast<std::size_t>(i) + 1] - out.offset[static_cast<std::size_t>(i)]) {
+#pragma omp atomic write
+        disagree = true;  // a bug, never a result (see distance2): reported below, nothing overrun
+        continue;
+      }
       std::copy(scratch.data(), scratch.data() + kept, out.index.data() + out.offset[static_cast<std::size_t>(i)]);
     }
   }
+  if (disagree)
+    throw RuntimeFailure("neighbour list: the counting and writing passes disagree on a distance (internal error)");
 }
 
 }  // namespace detail

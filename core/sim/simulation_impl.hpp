@@ -299,10 +299,12 @@ void Simulation<D>::remove_lost_particles() {
       if (!(x[d] >= dom.min[d] && x[d] <= dom.max[d])) return false;  // also catches NaN
     return true;
   };
-  std::size_t n_out = 0;
-  for (std::size_t i = 0; i < f.size(); ++i) n_out += inside(f.r[i]) ? 0 : 1;
+  long n_out = 0;
+  const auto n = static_cast<long>(f.size());
+#pragma omp parallel for schedule(static) reduction(+ : n_out)
+  for (long i = 0; i < n; ++i) n_out += inside(f.r[i]) ? 0 : 1;
   if (n_out == 0) return;
-  keep.reserve(f.size() - n_out);
+  keep.reserve(f.size() - static_cast<std::size_t>(n_out));
   for (std::size_t i = 0; i < f.size(); ++i) (inside(f.r[i]) ? keep : lost).push_back(static_cast<std::uint32_t>(i));
   const std::size_t first = s_.lost.size();
   s_.lost.resize(first + lost.size());
@@ -330,10 +332,18 @@ void Simulation<D>::remove_lost_particles() {
 template <int D>
 void Simulation<D>::check_health() const {
   const ParticleSet<D>& f = s_.fluid;
-  for (std::size_t i = 0; i < f.size(); ++i)
-    if (!std::isfinite(f.rho[i]) || !f.v[i].allFinite())
-      throw RuntimeFailure(fmt::format("NaN or Inf in particle {} at ({}) at t = {:.6f} s (step {})", f.id[i],
-                                       fmt::join(f.r[i].data(), f.r[i].data() + D, ", "), s_.t, s_.step));
+  // A parallel scan for the first broken particle (the lowest index: the same on any
+  // thread count), then the message from outside the parallel region.
+  const auto n = static_cast<long>(f.size());
+  long first_bad = n;
+#pragma omp parallel for schedule(static) reduction(min : first_bad)
+  for (long i = 0; i < n; ++i)
+    if (!std::isfinite(f.rho[i]) || !f.v[i].allFinite()) first_bad = std::min(first_bad, i);
+  if (first_bad < n) {
+    const auto i = static_cast<std::size_t>(first_bad);
+    throw RuntimeFailure(fmt::format("NaN or Inf in particle {} at ({}) at t = {:.6f} s (step {})", f.id[i],
+                                     fmt::join(f.r[i].data(), f.r[i].data() + D, ", "), s_.t, s_.step));
+  }
   if (!(dt_ > 1e-12))
     throw RuntimeFailure(
         fmt::format("time step collapsed to {:.3g} s at t = {:.6f} s ({} criterion)", dt_, s_.t, dt_criterion_));

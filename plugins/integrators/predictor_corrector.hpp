@@ -40,6 +40,7 @@ class PredictorCorrector final : public Integrator<D> {
     }
     start_.advance_evolved(s, tau);
     const auto nw = static_cast<long>(w.size());
+#pragma omp parallel for schedule(static)
     for (long i = 0; i < nw; ++i) w.rho[i] = start_.wall_rho[i] + tau * w.drhodt[i];
   }
 

@@ -14,12 +14,21 @@ struct StepStart {
   std::vector<std::vector<double>> evolved;  // State::evolved values
 
   void save(const State<D>& s, bool positions) {
-    if (positions) r = s.fluid.r;
-    v = s.fluid.v;
-    rho = s.fluid.rho;
-    wall_rho = s.walls.rho;
+    if (positions) copy(s.fluid.r, r);
+    copy(s.fluid.v, v);
+    copy(s.fluid.rho, rho);
+    copy(s.walls.rho, wall_rho);
     evolved.resize(s.evolved.size());
     for (std::size_t k = 0; k < s.evolved.size(); ++k) evolved[k] = s.fluid.extra[s.evolved[k][0]];
+  }
+
+  // A parallel copy (a step's copies are as large as a pass over the particles).
+  template <class T>
+  static void copy(const std::vector<T>& from, std::vector<T>& to) {
+    to.resize(from.size());
+    const auto n = static_cast<long>(from.size());
+#pragma omp parallel for schedule(static)
+    for (long i = 0; i < n; ++i) to[i] = from[i];
   }
 
   // value = start + tau rate for every field in State::evolved (e.g. the thermal energy).
