@@ -1,8 +1,8 @@
 #pragma once
 // The right-hand side of WCSPH, in its fixed order (ARCHITECTURE.md):
 //   1. neighbours: the cell grid is sorted and the neighbour lists (support + skin) are
-//      built once per step by the time loop, before the integrator, and reused by every
-//      evaluation within the step;
+//      built by the time loop before the integrator, kept over steps while the particles'
+//      displacements leave the skin unused (Verlet lists), and read by every evaluation;
 //   2. equation of state: done by Stepper::derive after every update;
 //   3. boundary preparation: dynamic boundary particles need none (they carry their
 //      own density, evolved by continuity in pass 6);

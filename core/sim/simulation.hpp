@@ -62,8 +62,8 @@ class Simulation final : private Stepper<D> {
   void run_until(double t_end);
 
   // For tests and tools (tests/test_golden.cpp): the derivatives of the current state,
-  // as a step evaluates them: neighbour lists (and periodic halo) rebuilt for the current
-  // positions, derive() (wall constraints, equation of state), one rhs(), halo dropped.
+  // as a step evaluates them: neighbour lists (and periodic halo) rebuilt unless they still
+  // hold for the current positions, derive() (wall constraints, equation of state), one rhs(), halo dropped.
   // Fills p, c, p_rho2, dvdt, drdt, drhodt of fluid and walls; t, step and dt unchanged.
   // The sets come back sorted by cell: match particles by id.
   void evaluate_derivatives();

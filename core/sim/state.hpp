@@ -21,7 +21,7 @@ struct State {
 
   CellGrid<D> grid;
   typename CellGrid<D>::Index fluid_cells, wall_cells;
-  // Built once per step within support + skin (core/neighbours/neighbour_list.hpp):
+  // Within support + skin, kept over steps (core/neighbours/neighbour_list.hpp):
   NeighbourList fluid_fluid;  // fluid a -> fluid b
   NeighbourList fluid_walls;  // fluid a -> wall b
   NeighbourList wall_fluid;   // binned wall a -> fluid b (walls that evolve density)
