@@ -71,10 +71,14 @@ int main(int argc, char** argv) {
   bench
       ->add_option("-n,--particles", bench_opt.particles,
                    "particle counts (fluid + walls) to scale dx to, e.g. -n 5000 20000; default: the scene's")
-      ->delimiter(',');
-  bench->add_option("-t,--threads", bench_opt.threads, "OpenMP thread counts, e.g. -t 1,2 (default)")->delimiter(',');
-  bench->add_option("--warmup", bench_opt.warmup, "steps before timing (default 20)");
-  bench->add_option("--steps", bench_opt.steps, "steps timed (default 200)");
+      ->delimiter(',')
+      ->check(CLI::Range(100L, 1000000000L));
+  bench->add_option("-t,--threads", bench_opt.threads, "OpenMP thread counts, e.g. -t 1,2 (default)")
+      ->delimiter(',')
+      ->check(CLI::Range(1, 1024));
+  bench->add_option("--warmup", bench_opt.warmup, "steps before timing (default 20)")
+      ->check(CLI::Range(0L, 1000000000L));
+  bench->add_option("--steps", bench_opt.steps, "steps timed (default 200)")->check(CLI::Range(1L, 1000000000L));
 
   try {
     app.parse(argc, argv);
