@@ -19,8 +19,6 @@ struct PhaseTimes {
   double step_control = 0;  // s: time-step choice, particles out of the domain, health check
   double output = 0;        // s: frames and series (run_scene only)
   long list_builds = 0;     // how many times the lists were rebuilt
-
-  double total() const { return neighbours + rhs + derive + integration + filter + shifting + step_control + output; }
 };
 
 // "neighbours 1.20 s (5.1%), rhs ..." over the phases, shares of `wall` seconds.
