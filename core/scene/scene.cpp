@@ -1,5 +1,7 @@
 #include "core/scene/scene.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -103,11 +105,49 @@ std::vector<Field> scene_schema(int dim) {
                   Field::real("interval", "time between VTK frames", "s").def("0.05").positive(),
                   Field::real("series_interval", "time between rows of series.csv", "s").def("0.005").positive(),
                   Field::boolean("frames", "write VTK frames").def("true"),
+                  Field::list("frame_times",
+                              "also a frame at each of these times (the first state at or after it), besides "
+                              "those every interval",
+                              Field::real("t", "time", "s").range(0.0, std::nullopt)),
                   Field::list("fields", "per-particle fields in each frame (position always)",
                               Field::string("field", "field name",
                                             {"velocity", "pressure", "density", "kind", "mass", "id", "acceleration",
                                              "energy", "normal"}))
                       .def("[velocity, pressure, density, kind]")})
+          .def("{}"),
+      Field::map(
+          "measurements", "what series.csv measures besides the energies, the front and the mean pressures",
+          {Field::real("front_band",
+                       "the front is the largest x of fluid less than this above the floor's wall surface", "m")
+               .def("0.1")
+               .positive(),
+           Field::real("front_gap",
+                       "robust front: the front of the fluid joined to the back wall along the floor, through gaps "
+                       "narrower than this (default: the kernel support); droplets beyond a wider gap are ignored",
+                       "m")
+               .positive(),
+           Field::real("column_band",
+                       "residual column height: the highest fluid within this distance of the back wall's surface "
+                       "(default: the kernel support)",
+                       "m")
+               .positive(),
+           Field::list("probes",
+                       "pressure probes: SPH interpolation over fluid with Shepard normalisation (NaN with "
+                       "no fluid within the support); series.csv column p_NAME, Pa",
+                       Field::map("probe", "a pressure probe",
+                                  {Field::string("name", "column name: letters, digits, _").req(),
+                                   Field::vector("position", "where it samples", "m").req()})),
+           Field::list("forces",
+                       "total force of the fluid on the wall particles inside a box (pressure and viscous pair "
+                       "terms); series.csv columns F_NAME_x, F_NAME_z (3D also _y), N (2D: N per m of width)",
+                       Field::map("force", "a wall region",
+                                  {Field::string("name", "column name: letters, digits, _").req(),
+                                   Field::vector("min", "lower corner of the box", "m").req(),
+                                   Field::vector("max", "upper corner of the box", "m").req()})),
+           Field::list("surface_times",
+                       "times at which the free-surface particles (divergence of position below D - 0.5) are "
+                       "written to surface/surface_T.csv",
+                       Field::real("t", "time", "s").range(0.0, std::nullopt))})
           .def("{}"),
   };
 }
@@ -129,6 +169,44 @@ SceneIssue issue_at(const std::string& file, const YAML::Node& n, std::string pa
     i.column = n.Mark().column + 1;
   }
   return i;
+}
+
+// The measurements block; names must make distinct CSV columns, force boxes be boxes.
+void read_measurements(const YAML::Node& res, const YAML::Node& raw, const std::string& label, int dim,
+                       MeasurementSpec& m, std::vector<SceneIssue>& issues) {
+  m.front_band = res["front_band"].as<double>();
+  if (res["front_gap"]) m.front_gap = res["front_gap"].as<double>();
+  if (res["column_band"]) m.column_band = res["column_band"].as<double>();
+  std::set<std::string> names;
+  auto check_name = [&](const std::string& name, const std::string& path, const YAML::Node& at) {
+    const bool ok = !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
+      return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+    });
+    if (!ok)
+      issues.push_back(
+          issue_at(label, at, path, fmt::format("'{}' is not a column name: use letters, digits and _", name)));
+    else if (!names.insert(name).second)
+      issues.push_back(issue_at(label, at, path, fmt::format("the name '{}' is used twice", name)));
+  };
+  // Absent lists (no default) read as empty.
+  auto size_of = [&](const char* key) { return res[key] ? res[key].size() : std::size_t{0}; };
+  for (std::size_t i = 0; i < size_of("probes"); ++i) {
+    const YAML::Node p = res["probes"][i];
+    m.probes.push_back({p["name"].as<std::string>(), vec3(p["position"])});
+    check_name(m.probes.back().name, fmt::format("measurements.probes[{}].name", i), raw["probes"][i]);
+  }
+  for (std::size_t i = 0; i < size_of("forces"); ++i) {
+    const YAML::Node f = res["forces"][i];
+    m.forces.push_back({f["name"].as<std::string>(), box_of(f)});
+    const std::string path = fmt::format("measurements.forces[{}]", i);
+    check_name(m.forces.back().name, path + ".name", raw["forces"][i]);
+    for (int d = 0; d < dim; ++d)
+      if (!(m.forces.back().box.max[d] > m.forces.back().box.min[d]))
+        issues.push_back(issue_at(label, raw["forces"][i], path, fmt::format("max[{}] must exceed min[{}]", d, d)));
+  }
+  for (std::size_t i = 0; i < size_of("surface_times"); ++i)
+    m.surface_times.push_back(res["surface_times"][i].as<double>());
+  std::sort(m.surface_times.begin(), m.surface_times.end());
 }
 
 // Plugins that need others (PluginEntry::needs): refused here so that `sph check` says
@@ -377,8 +455,12 @@ Scene build_scene(const YAML::Node& raw_in, const std::string& label, const std:
   s.output_interval = out["interval"].as<double>();
   s.series_interval = out["series_interval"].as<double>();
   s.write_frames = out["frames"].as<bool>();
+  if (out["frame_times"])
+    for (const auto& t : out["frame_times"]) s.frame_times.push_back(t.as<double>());
+  std::sort(s.frame_times.begin(), s.frame_times.end());
   for (const auto& f : out["fields"]) s.output_fields.push_back(f.as<std::string>());
   s.output_directory = out["directory"] ? out["directory"].as<std::string>() : "results/" + s.name;
+  read_measurements(res["measurements"], raw["measurements"], label, dim, s.measurements, issues);
   check_combinations(res, raw, label, *reg, ctx.overridden, issues);
   if (!issues.empty()) throw SceneError(std::move(issues));
   // Keys in schema order, whichever were filled in after validation.

@@ -5,6 +5,7 @@
 #include <array>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,25 @@ struct Box {
 struct FluidBlock {
   Box box;
   std::array<double, 3> velocity{0, 0, 0};  // initial velocity, m/s
+};
+
+// What series.csv measures beyond the defaults, and when free surfaces are written
+// (docs/scenes.md, measurements).
+struct Probe {
+  std::string name;
+  std::array<double, 3> position{0, 0, 0};  // m
+};
+struct ForceRegion {
+  std::string name;
+  Box box;  // the wall particles inside it, m
+};
+struct MeasurementSpec {
+  double front_band = 0.1;            // m above the floor's wall surface
+  std::optional<double> front_gap;    // m; default: the kernel support
+  std::optional<double> column_band;  // m from the back wall's surface; default: the kernel support
+  std::vector<Probe> probes;
+  std::vector<ForceRegion> forces;
+  std::vector<double> surface_times;  // s, ascending
 };
 
 struct Scene {
@@ -50,8 +70,10 @@ struct Scene {
   double output_interval = 0;  // s, between VTK frames
   double series_interval = 0;  // s, between rows of series.csv
   bool write_frames = true;
+  std::vector<double> frame_times;  // s, ascending: extra frames at the first state at or after each
   std::vector<std::string> output_fields;
   std::string output_directory;
+  MeasurementSpec measurements;
   // The registry the scene was checked against: the one given to load_scene, plus the
   // plugins of the libraries in its `plugins:` key (without such a key, the given one, not
   // owned: it must outlive the scene). Null: the built-in one.

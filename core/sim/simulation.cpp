@@ -115,18 +115,52 @@ int run_dimension(const Scene& scene, const std::filesystem::path& dir, bool pro
   std::filesystem::create_directories(dir / "frames");
   io::PvdIndex pvd(dir / "particles.pvd");
   std::ofstream series(dir / "series.csv");
-  series << "# t: s; dt: s; energies: J (2D: per m of width); speeds: m/s; front: m; pressures: Pa\n"
-            "t,dt,step,kinetic_energy,potential_energy,thermal_energy,total_energy,max_speed,front,mean_pressure_fluid,"
-            "mean_pressure_all,max_density_deviation,particles_out,dt_criterion\n";
+  const MeasurementSpec& spec = scene.measurements;
+  std::string extra_columns;  // the scene's probes and forces
+  for (const Probe& p : spec.probes) extra_columns += ",p_" + p.name;
+  for (const ForceRegion& r : spec.forces)
+    extra_columns += D == 2 ? fmt::format(",F_{0}_x,F_{0}_z", r.name) : fmt::format(",F_{0}_x,F_{0}_y,F_{0}_z", r.name);
+  series << "# t: s; dt: s; energies: J (2D: per m of width); speeds: m/s; front, front_joined, column_height: m; "
+            "pressures (p_*): Pa; forces (F_*): N (2D: per m of width)\n"
+            "t,dt,step,kinetic_energy,potential_energy,thermal_energy,total_energy,max_speed,front,front_joined,"
+            "column_height,mean_pressure_fluid,mean_pressure_all,max_density_deviation,particles_out,dt_criterion"
+         << extra_columns << "\n";
   int frame_no = 0;
   double last_frame_t = -1;
-  auto write_series = [&] {
+  // healthy false: the state that failed, whose positions may be NaN: no neighbour search
+  // for the probes and forces, which are written as NaN.
+  auto write_series = [&](bool healthy = true) {
     PhaseTimer timer(sim.times().output);
     const Measurements m = sim.measure();
-    series << fmt::format("{:.9g},{:.6g},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g},{:.6g},{:.6g},{:.6g},{:.4g},{},{}\n",
-                          s.t, sim.last_dt(), s.step, m.kinetic, m.potential, m.thermal,
-                          m.kinetic + m.potential + m.thermal, m.max_speed, m.front, m.mean_p_fluid, m.mean_p_all,
-                          m.max_density_deviation, s.lost.size(), sim.last_dt_criterion());
+    series << fmt::format(
+        "{:.9g},{:.6g},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.4g},{},{}", s.t,
+        sim.last_dt(), s.step, m.kinetic, m.potential, m.thermal, m.kinetic + m.potential + m.thermal, m.max_speed,
+        m.front, m.front_joined, m.column_height, m.mean_p_fluid, m.mean_p_all, m.max_density_deviation, s.lost.size(),
+        sim.last_dt_criterion());
+    if (healthy) {
+      const auto samples = sim.sample();
+      for (double p : samples.probe_p) series << fmt::format(",{:.6g}", p);
+      for (const auto& F : samples.force)
+        for (int d = 0; d < D; ++d) series << fmt::format(",{:.6g}", F[static_cast<std::size_t>(d)]);
+    } else {
+      for (std::size_t k = 0; k < spec.probes.size() + D * spec.forces.size(); ++k) series << ",nan";
+    }
+    series << "\n";
+  };
+  // Free-surface particles at the scene's surface_times: the first state at or after each.
+  std::size_t next_surface = 0;
+  auto write_surfaces = [&] {
+    while (next_surface < spec.surface_times.size() && s.t >= spec.surface_times[next_surface] - 1e-12) {
+      PhaseTimer timer(sim.times().output);
+      std::filesystem::create_directories(dir / "surface");
+      std::string csv = fmt::format("# free-surface fluid particles at t = {:.9g} s (asked for {} s); m\n{}\n", s.t,
+                                    spec.surface_times[next_surface], D == 2 ? "x,z" : "x,y,z");
+      for (const Vec<D>& x : sim.free_surface())
+        csv += D == 2 ? fmt::format("{:.6g},{:.6g}\n", x[0], x[1])
+                      : fmt::format("{:.6g},{:.6g},{:.6g}\n", x[0], x[1], x[2]);
+      io::write_text_atomic(dir / "surface" / fmt::format("surface_{:.4f}.csv", spec.surface_times[next_surface]), csv);
+      ++next_surface;
+    }
   };
   auto write_frame = [&] {
     if (!scene.write_frames) return;
@@ -183,7 +217,10 @@ int run_dimension(const Scene& scene, const std::filesystem::path& dir, bool pro
 
   write_series();
   write_frame();
+  write_surfaces();
   double next_series = scene.series_interval, next_frame = scene.output_interval;
+  std::size_t next_frame_time = 0;  // into scene.frame_times
+  while (next_frame_time < scene.frame_times.size() && scene.frame_times[next_frame_time] <= 1e-12) ++next_frame_time;
   auto last_progress = clock::now();
   const auto run_start = clock::now();
   try {
@@ -193,7 +230,13 @@ int run_dimension(const Scene& scene, const std::filesystem::path& dir, bool pro
         write_series();
         while (next_series <= s.t + 1e-12) next_series += scene.series_interval;
       }
-      if (s.t >= next_frame - 1e-12) {
+      write_surfaces();
+      bool frame_due = s.t >= next_frame - 1e-12;
+      while (next_frame_time < scene.frame_times.size() && s.t >= scene.frame_times[next_frame_time] - 1e-12) {
+        frame_due = true;
+        ++next_frame_time;
+      }
+      if (frame_due) {
         write_frame();
         while (next_frame <= s.t + 1e-12) next_frame += scene.output_interval;
       }
@@ -209,7 +252,7 @@ int run_dimension(const Scene& scene, const std::filesystem::path& dir, bool pro
     }
   } catch (const RuntimeFailure& e) {
     spdlog::error("run failed: {}", e.what());
-    write_series();
+    write_series(false);
     write_frame();  // the state it failed in, for diagnosis
     finish("failed", kExitRuntimeFailure, e.what());
     return kExitRuntimeFailure;

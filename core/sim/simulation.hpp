@@ -2,11 +2,13 @@
 // A run: builds the particles and the plugins from a Scene, then the time loop
 //   dt = time_step(state); sort neighbours; integrator.step(state, dt, rhs);
 //   t += dt; particle shifting; filters; remove particles that left the domain; observers.
+#include <array>
 #include <chrono>
 #include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "core/io/run_summary.hpp"
 #include "core/physics/slots.hpp"
@@ -45,7 +47,9 @@ struct Measurements {
   double potential = 0;              // J, relative to z = 0
   double thermal = 0;                // J: sum m e over fluid (0 without energy: thermal)
   double max_speed = 0;              // m/s
-  double front = 0;                  // m: largest x of fluid less than 0.1 m above the floor's wall surface
+  double front = 0;                  // m: largest x of fluid less than front_band above the floor's wall surface
+  double front_joined = 0;           // m: the front of the fluid joined to the back wall (measurements.front_gap)
+  double column_height = 0;          // m: highest fluid within column_band of the back wall, above the floor surface
   double mean_p_fluid = 0;           // Pa, over fluid particles
   double mean_p_all = 0;             // Pa, over fluid and wall particles (the thesis' definition)
   double max_density_deviation = 0;  // max |rho/rho0 - 1| over fluid
@@ -77,6 +81,17 @@ class Simulation final : private Stepper<D> {
   void apply_shifting();
 
   Measurements measure() const;
+  // The scene's pressure probes (Pa, NaN where no fluid is within the support) and wall
+  // forces (N; 2D: N per m of width), in the order the scene lists them. Rebuilds the
+  // neighbour lists when they no longer hold (as the next step would), so sampling does
+  // not change the run; nothing is done for a scene with neither.
+  struct Samples {
+    std::vector<double> probe_p;
+    std::vector<std::array<double, 3>> force;
+  };
+  Samples sample();
+  // Positions of the free-surface fluid particles (core/measure/free_surface.hpp).
+  VecArray<D> free_surface();
   // SPH interpolation of pressure at x over fluid neighbours with Shepard normalisation;
   // NaN if no fluid particle is within the support.
   double pressure_at(const Vec<D>& x) const;

@@ -19,6 +19,9 @@
 
 #include "core/config/errors.hpp"
 #include "core/io/vtk_writer.hpp"
+#include "core/measure/free_surface.hpp"
+#include "core/measure/front.hpp"
+#include "core/measure/wall_force.hpp"
 #include "core/physics/energy_rate.hpp"
 #include "core/physics/rhs.hpp"
 
@@ -48,6 +51,11 @@ Simulation<D>::Simulation(const Scene& scene) : scene_(scene) {
   model_.integrator = reg.build<std::shared_ptr<Integrator<D>>>("integrator", r["integrator"], ctx);
   model_.time_step = reg.build<std::shared_ptr<TimeStepControl<D>>>("time_step", r["time_step"], ctx);
   support_ = kernel_support(model_.kernel);
+  if (!scene.measurements.forces.empty() &&
+      (!model_.boundary->walls_in_pairs() || model_.riemann.scheme != RiemannSettings::Scheme::none))
+    throw SceneError({SceneIssue{scene.file, 0, 0, "measurements.forces",
+                                 "wall forces are summed from the fluid pass's pair terms: they need walls in the "
+                                 "pair loops (boundary: dbc or mdbc) and no riemann_solver"}});
 
   s_.h = scene.h;
   s_.dx = scene.dx;
@@ -432,25 +440,71 @@ Measurements Simulation<D>::measure() const {
   Measurements m;
   const int up = D - 1;
   const double g = -s_.gravity[up];
-  const double front_top = scene_.floor_z() + 0.1;
+  const MeasurementSpec& spec = scene_.measurements;
+  const double front_top = scene_.floor_z() + spec.front_band;
+  const double back = scene_.has_tank ? scene_.tank.min[0] : -std::numeric_limits<double>::infinity();
+  const double column_x = back + spec.column_band.value_or(support_);
   double front = -std::numeric_limits<double>::infinity(), psum = 0, max_v2 = 0;
+  double column = -std::numeric_limits<double>::infinity();
+  std::vector<double> near_floor;
   for (std::size_t i = 0; i < f.size(); ++i) {
     const double v2 = f.v[i].squaredNorm();
     m.kinetic += 0.5 * f.m[i] * v2;
     m.potential += f.m[i] * g * f.r[i][up];
     if (s_.thermal()) m.thermal += f.m[i] * f.extra[s_.e_field][i];
     max_v2 = std::max(max_v2, v2);
-    if (f.r[i][up] < front_top) front = std::max(front, f.r[i][0]);
+    if (f.r[i][up] < front_top) {
+      front = std::max(front, f.r[i][0]);
+      near_floor.push_back(f.r[i][0]);
+    }
+    if (f.r[i][0] < column_x) column = std::max(column, f.r[i][up]);
     psum += f.p[i];
     m.max_density_deviation = std::max(m.max_density_deviation, std::abs(f.rho[i] / s_.rho0 - 1.0));
   }
   double wsum = 0;
   for (std::size_t i = 0; i < w.size(); ++i) wsum += w.p[i];
   m.max_speed = std::sqrt(max_v2);
-  m.front = f.size() ? front : std::numeric_limits<double>::quiet_NaN();
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  m.front = near_floor.empty() ? nan : front;
+  m.front_joined = joined_front(std::move(near_floor), spec.front_gap.value_or(support_));
+  m.column_height = std::isfinite(column) ? column - scene_.floor_z() : nan;
   m.mean_p_fluid = f.size() ? psum / static_cast<double>(f.size()) : 0.0;
   m.mean_p_all = (f.size() + w.size()) ? (psum + wsum) / static_cast<double>(f.size() + w.size()) : 0.0;
   return m;
+}
+
+template <int D>
+typename Simulation<D>::Samples Simulation<D>::sample() {
+  const MeasurementSpec& spec = scene_.measurements;
+  Samples out;
+  if (spec.probes.empty() && spec.forces.empty()) return out;
+  sort_neighbours();
+  for (const Probe& p : spec.probes) {
+    Vec<D> x;
+    for (int d = 0; d < D; ++d) x[d] = p.position[static_cast<std::size_t>(d)];
+    out.probe_p.push_back(pressure_at(x));
+  }
+  const ParticleSet<D>& w = s_.walls;
+  std::vector<char> in_box(w.size());
+  for (const ForceRegion& region : spec.forces) {
+    for (std::size_t i = 0; i < w.size(); ++i) {
+      bool in = true;
+      for (int d = 0; d < D; ++d) in = in && w.r[i][d] >= region.box.min[d] && w.r[i][d] <= region.box.max[d];
+      in_box[i] = in;
+    }
+    out.force.push_back(wall_force<D>(s_, model_.kernel, model_.viscosity, model_.tensile, in_box));
+  }
+  drop_halo();
+  return out;
+}
+
+template <int D>
+VecArray<D> Simulation<D>::free_surface() {
+  sort_neighbours();
+  VecArray<D> out;
+  for (std::uint32_t i : free_surface_particles<D>(s_, model_.kernel)) out.push_back(s_.fluid.r[i]);
+  drop_halo();
+  return out;
 }
 
 template <int D>

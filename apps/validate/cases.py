@@ -1,0 +1,73 @@
+"""The validation runs: which scene, with which overrides, and the data each is compared with.
+
+Geometry convention of the validation scenes (configs/*.yaml): wall surfaces at x = 0
+(back wall) and z = 0 (floor); fluid particles at the centres of dx cells; the walls'
+inner rows dx/2 outside the surfaces. column_sets() rewrites a scene's geometry for
+another dx (the resolution study) with that same convention.
+"""
+
+G = 9.81  # m/s^2, as the scenes
+
+
+def fmt_vec(values):
+    return "[" + ",".join(f"{v:.10g}" for v in values) + "]"
+
+
+def column_sets(dx, width, height, tank_length, tank_height):
+    """--set overrides for a column width x height at the back wall of a tank_length tank, at dx."""
+    half = 0.5 * dx
+    return [
+        f"dx={dx:.10g}",
+        f"geometry.tank.min={fmt_vec([-half, -half])}",
+        f"geometry.tank.max={fmt_vec([tank_length + half, tank_height])}",
+        f"geometry.fluid_blocks[0].min={fmt_vec([half, half])}",
+        f"geometry.fluid_blocks[0].max={fmt_vec([width - half, height - half])}",
+    ]
+
+
+class Run:
+    def __init__(self, name, scene, sets=(), about=""):
+        self.name, self.scene, self.sets, self.about = name, scene, list(sets), about
+
+
+# The box case's variants: the thesis' times for the pressure fields, to t = 3.1 s.
+BOX_TIMES = [0.49, 1.59, 3.09]
+_box = ["end_time=3.1", "output.interval=1.0", "output.frame_times=[0.49,1.59,3.09]",
+        "measurements.surface_times=[0.49,1.59,3.09]"]
+KO_L = 0.146  # m, Koshizuka & Oka's column width
+KO_RESOLUTIONS = [25, 50, 100]  # L / dx; 50 is the scene's
+
+RUNS = [
+    Run("martin_moyce_2to1", "configs/martin_moyce_2to1.yaml", about="M&M 2:1, a/dx = 40"),
+    Run("martin_moyce_square", "configs/martin_moyce_square.yaml", about="M&M square, a/dx = 40"),
+    Run("koshizuka_oka", "configs/koshizuka_oka.yaml", about="K&O, L/dx = 50"),
+] + [
+    Run(f"koshizuka_oka_L{n}", "configs/koshizuka_oka.yaml", column_sets(KO_L / n, KO_L, 2 * KO_L, 4 * KO_L, 0.4),
+        about=f"K&O, L/dx = {n} (resolution study)")
+    for n in KO_RESOLUTIONS if n != 50
+] + [
+    Run(f"cruchaga_g{g}_a{a}", f"configs/cruchaga_g{g}.yaml", [f"physics.viscosity.alpha={a / 10:g}"],
+        about=f"thesis tank 1, geometry {g}, alpha = {a / 10:g}")
+    for g in (1, 2) for a in (2, 3)
+] + [
+    Run("lobovsky_h300", "configs/lobovsky_h300.yaml", about="Lobovsky H = 300 mm, H/dx = 100"),
+    Run("lobovsky_h300_a01", "configs/lobovsky_h300.yaml",
+        ["physics.viscosity.alpha=0.1", "end_time=0.45", "output.series_interval=0.001"],
+        about="the same with the thesis' alpha = 0.1 (table 6.4)"),
+    Run("box_mls", "configs/dambreak_box.yaml", _box, about="thesis case 1: MLS every 30 steps, alpha = 0.3"),
+    Run("box_shepard", "configs/dambreak_box.yaml", _box + ["physics.density_filter.type=shepard"],
+        about="thesis case 1: Shepard every 30 steps, alpha = 0.3"),
+    Run("box_mls_a0", "configs/dambreak_box.yaml", _box + ["physics.viscosity.alpha=0"],
+        about="thesis case 1: MLS, alpha = 0 (no viscosity)"),
+]
+
+# Front data sets: (run, reference file, length scale a (m), time scale T/t (1/s), label).
+FRONT_DATA = [
+    ("martin_moyce_2to1", "martin_moyce_1952_2to1.csv", 0.05715, (2 * G / 0.05715) ** 0.5,
+     "Martin & Moyce 2:1, table 2"),
+    ("martin_moyce_2to1", "martin_moyce_1952_2to1_fig3_digitized.csv", 0.05715, (2 * G / 0.05715) ** 0.5,
+     "Martin & Moyce 2:1, figure 3 (a = 2.25 in)"),
+    ("martin_moyce_square", "martin_moyce_1952_square.csv", 0.05715, (G / 0.05715) ** 0.5,
+     "Martin & Moyce square"),
+    ("koshizuka_oka", "koshizuka_oka_1996_front.csv", KO_L, (2 * G / KO_L) ** 0.5, "Koshizuka & Oka"),
+]

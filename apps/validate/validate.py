@@ -1,0 +1,526 @@
+#!/usr/bin/python3
+"""Runs the validation cases and writes docs/validation.md with its figures.
+
+    apps/validate/validate.py [--sph build/apps/sph/sph] [--results results/validation]
+                              [--docs docs] [--reference ../shared/reference] [--reuse]
+
+Every run is an ordinary `sph run` of a scene in configs/ (with the overrides in
+cases.py) into RESULTS/NAME; --reuse keeps a run whose folder holds a completed run of
+the same scene and overrides. Debian's python3 with python3-numpy and python3-matplotlib.
+"""
+import argparse
+import json
+import math
+import os
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import cases  # noqa: E402
+from cases import G  # noqa: E402
+from sphio import frame_near, read_csv, read_summary, read_vtu  # noqa: E402
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
+
+
+# ---- running -------------------------------------------------------------------------
+
+def run_case(run, args):
+    out = os.path.join(args.results, run.name)
+    stamp = json.dumps({"scene": run.scene, "sets": run.sets})
+    stamp_file = os.path.join(out, "validate_run.json")
+    if args.reuse and os.path.exists(stamp_file) and open(stamp_file).read() == stamp:
+        if read_summary(out).get("status") == "completed":
+            print(f"  {run.name}: reused {out}", flush=True)
+            return out
+    if os.path.isdir(out):  # sph run would move it aside; a validation rerun replaces it
+        subprocess.run(["rm", "-rf", out], check=True)
+    cmd = [args.sph, "run", os.path.join(ROOT, run.scene), "-o", out, "-q"]
+    if run.sets:
+        cmd += ["--set"] + run.sets
+    start = time.time()
+    print(f"  {run.name}: {run.about} ...", end="", flush=True)
+    done = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    print(f" {time.time() - start:.0f} s", flush=True)
+    if done.returncode != 0:
+        tail = "\n".join(done.stderr.strip().splitlines()[-5:])
+        print(f"    failed (exit {done.returncode}): {tail}", flush=True)
+        if not os.path.exists(os.path.join(out, "summary.json")):
+            raise SystemExit(f"validate: {run.name} did not run: {' '.join(cmd)}")
+    with open(stamp_file, "w") as f:
+        f.write(stamp)
+    return out
+
+
+# ---- helpers -------------------------------------------------------------------------
+
+def series(args, name):
+    return read_csv(os.path.join(args.results, name, "series.csv"))
+
+
+def summary(args, name):
+    return read_summary(os.path.join(args.results, name))
+
+
+def ref(args, filename):
+    return read_csv(os.path.join(args.reference, filename))
+
+
+def savefig(fig, args, name):
+    path = os.path.join(args.docs, "validation", name)
+    fig.savefig(path, dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    return f"validation/{name}"
+
+
+def pct(x):
+    return "n/a" if x is None or not np.isfinite(x) else f"{x:+.1f}%"
+
+
+def first_time(t, x, level):
+    """First time x reaches level (linear between samples), NaN if never."""
+    above = np.nonzero(x >= level)[0]
+    if len(above) == 0:
+        return math.nan
+    i = above[0]
+    if i == 0:
+        return t[0]
+    return t[i - 1] + (level - x[i - 1]) * (t[i] - t[i - 1]) / (x[i] - x[i - 1])
+
+
+# ---- fronts against the classic collapses ---------------------------------------------
+
+def front_errors(args, run, refname, a, tscale, delay=0.0):
+    """Relative errors (Z_sph - Z_exp) / Z_exp at the data's times, the simulation delayed by `delay` s."""
+    s, d = series(args, run), ref(args, refname)
+    t_exp = d["T"] / tscale
+    out = {}
+    for col in ("front", "front_joined"):
+        z_sph = np.interp(t_exp - delay, s["t"], s[col] / a)
+        out[col] = (z_sph - d["Z"]) / d["Z"]
+    return d, out
+
+
+def best_delay(args, datasets):
+    """The one delay (s) that minimises the rms relative front error over `datasets`."""
+    delays = np.linspace(0.0, 0.05, 501)
+    rms = []
+    for dl in delays:
+        e = np.concatenate([front_errors(args, *ds[:4], delay=dl)[1]["front_joined"] for ds in datasets])
+        rms.append(np.sqrt(np.mean(e ** 2)))
+    return delays[int(np.argmin(rms))]
+
+
+def fronts(args, md):
+    mm = [ds for ds in cases.FRONT_DATA if ds[0].startswith("martin_moyce")]
+    delay = best_delay(args, mm)
+    rows, results = [], {}
+    fig, axes = plt.subplots(1, len(cases.FRONT_DATA), figsize=(4.2 * len(cases.FRONT_DATA), 3.8))
+    for ax, (run, refname, a, tscale, label) in zip(axes, cases.FRONT_DATA):
+        d, err = front_errors(args, run, refname, a, tscale)
+        _, err_d = front_errors(args, run, refname, a, tscale, delay=delay)
+        s = series(args, run)
+        worst = 100 * np.max(np.abs(err["front_joined"]))
+        worst_plain = 100 * np.max(np.abs(err["front"]))
+        worst_d = 100 * np.max(np.abs(err_d["front_joined"]))
+        mean = 100 * np.mean(err["front_joined"])
+        results[label] = worst
+        rows.append(f"| {label} | {len(d['T'])} | {d['T'].max():.2f} | {mean:+.1f}% | {worst:.1f}% | "
+                    f"{worst_plain:.1f}% | {worst_d:.1f}% | {'yes' if worst <= 10 else 'no'} |")
+        T = s["t"] * tscale
+        keep = T <= d["T"].max() * 1.1
+        ax.plot(T[keep], s["front_joined"][keep] / a, "-", color="C0", label="SPH, joined front")
+        ax.plot(T[keep], s["front"][keep] / a, ":", color="C0", lw=1, label="SPH, front (largest x)")
+        ax.plot(T[keep] + delay * tscale, s["front_joined"][keep] / a, "--", color="C2", lw=1,
+                label=f"SPH delayed {1000 * delay:.0f} ms")
+        ax.plot(d["T"], d["Z"], "o", color="k", ms=4, label="experiment")
+        ax.set_title(label, fontsize=9)
+        ax.set_xlabel("T (see the data's definition)")
+        ax.set_ylabel("Z = x_front / a")
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=7)
+    png = savefig(fig, args, "fronts.png")
+    md += [
+        "## Fronts of the classic collapses",
+        "",
+        "Each scene runs the column released at once at t = 0. Front: the largest x of fluid within the scene's "
+        "`front_band` of the floor (5 mm for Martin & Moyce, 10 mm for Koshizuka & Oka); joined front: the same "
+        "through gaps narrower than the kernel support only, so a droplet ahead of the tongue is not the front. "
+        "Error: (Z_sph - Z_exp) / Z_exp at each data point, the largest over the record.",
+        "",
+        f"![fronts]({png})",
+        "",
+        "| data set | points | to T | mean error | worst error | worst, plain front | worst, delayed | within 10% |",
+        "|---|---|---|---|---|---|---|---|",
+    ] + rows + [
+        "",
+        f"SPH runs ahead of the experiments. Martin & Moyce burst a paper diaphragm, which frees the column over "
+        f"a few milliseconds: the one delay that best fits both Martin & Moyce data sets together is "
+        f"**{1000 * delay:.1f} ms** (column 'worst, delayed': every data set with that delay, fitted once, "
+        f"not per case). The early points (T < 1.5) carry the largest errors: the release is where the "
+        f"experiment and the model differ most; the front speed afterwards agrees better.",
+        "",
+    ]
+    return results, delay
+
+
+# ---- the thesis' tables 6.2-6.4 --------------------------------------------------------
+
+def thesis_tables(args, md):
+    d = read_thesis_fronts(args)
+    rows, fit_rows = [], []
+    no_worse = []
+    for case, alpha, t, x_exp, x_th in d:
+        run = {"cruchaga_g1": "cruchaga_g1_a", "cruchaga_g2": "cruchaga_g2_a"}.get(case)
+        run = f"{run}{int(round(alpha * 10))}" if run else "lobovsky_h300_a01"
+        s = series(args, run)
+        x_sph = 100 * np.interp(t, s["t"], s["front_joined"])
+        e_th = 100 * (x_exp - x_th) / x_exp
+        e_us = 100 * (x_exp - x_sph) / x_exp
+        ok = abs(e_us) <= abs(e_th) + 1e-9
+        no_worse.append(ok)
+        rows.append(f"| {case} | {alpha:g} | {t:g} | {x_exp:g} | {x_th:g} | {e_th:+.1f}% | {x_sph:.1f} | "
+                    f"{e_us:+.1f}% | {'yes' if ok else 'no'} |")
+        if case == "lobovsky_h300":
+            arrival = first_time(s["t"], s["front_joined"], x_exp / 100)
+            fit_rows.append(f"| {x_exp / 100:g} m | {t:g} s | {arrival:.3f} s | {t * math.sqrt(G / 0.3):.2f} | "
+                            f"{arrival * math.sqrt(G / 0.3):.2f} |")
+    md += [
+        "## The thesis' tables 6.2-6.4",
+        "",
+        "The thesis' own formula, error = 100 (x_exp - x_sph) / x_exp, at its times, with its x_exp and its "
+        "artificial viscosity alpha; our x_sph is the joined front (cm from the back wall). The rest of the "
+        "scheme is the recommended one (below), not 2D-SPHysics'.",
+        "",
+        "| case | alpha | t (s) | x_exp (cm) | 2D-SPHysics (cm) | its error | ours (cm) | our error | no larger |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ] + rows + [
+        "",
+        f"Our error is no larger than the thesis' at {sum(no_worse)} of {len(no_worse)} times.",
+        "",
+        "Do the Lobovsky times fit the H = 300 mm case? Its x_exp are the experiment's water-level probes "
+        "(../shared/reference/README.md), so the table gives the times the front reaches them. Our release at "
+        "once (alpha = 0.1) reaches them at:",
+        "",
+        "| probe | thesis' time | our arrival | thesis' t sqrt(g/H) | ours |",
+        "|---|---|---|---|---|",
+    ] + fit_rows + [
+        "",
+        "The experiment lifted a gate, so its fronts lag a release at once, and a water-level probe reads wet only "
+        "once the layer is a few millimetres deep; both make the measured arrivals later than the model's. "
+        "The scenes are not tuned to absorb that lag.",
+        "",
+    ]
+    return all(no_worse), sum(no_worse), len(no_worse)
+
+
+def read_thesis_fronts(args):
+    rows = []
+    with open(os.path.join(args.reference, "thesis_front_positions.csv")) as f:
+        lines = [line.strip() for line in f if not line.startswith("#") and line.strip()]
+    for line in lines[1:]:
+        case, alpha, t, x_exp, x_th = line.split(",")
+        rows.append((case, float(alpha), float(t), float(x_exp), float(x_th)))
+    return rows
+
+
+# ---- Lobovsky: pressure at the downstream wall ------------------------------------------
+
+def moving_average(t, p, window):
+    """Mean over the past `window` seconds, like a sensor's filter (uniform samples)."""
+    n = max(1, int(round(window / np.median(np.diff(t)))))
+    c = np.cumsum(np.insert(p, 0, 0.0))
+    out = np.empty_like(p)
+    for i in range(len(p)):
+        lo = max(0, i - n + 1)
+        out[i] = (c[i + 1] - c[lo]) / (i + 1 - lo)
+    return out
+
+
+def lobovsky(args, md):
+    H = 0.3
+    s, d, summ = series(args, "lobovsky_h300"), ref(args, "lobovsky_2014_H300_sensor2_percentiles.csv"), summary(
+        args, "lobovsky_h300")
+    tstar = s["t"] * math.sqrt(G / H)
+    scale = 1000 * G * H
+    # A probe reports NaN while no fluid is within its support: the wall is dry, p = 0.
+    filtered = {k: moving_average(s["t"], np.nan_to_num(s[f"p_{k}"]) / scale, 1e-3)
+                for k in ("sensor1", "sensor2", "sensor3", "sensor4")}
+    window = tstar < 3.5  # the first impact
+    i = int(np.argmax(np.where(window, filtered["sensor2"], -np.inf)))
+    peak_t, peak_p = tstar[i], filtered["sensor2"][i]
+    dw = d["tstar"] < 3.5
+    med_i = int(np.argmax(np.where(dw, d["median"], -np.inf)))
+    med_t = d["tstar"][med_i]
+    lo_peak, hi_peak = np.max(d["p2_5"][dw]), np.max(d["p97_5"][dw])
+    time_err = 100 * (peak_t - med_t) / med_t
+    time_ok = abs(time_err) <= 5
+    value_ok = 0.8 * lo_peak <= peak_p <= 1.2 * hi_peak
+    wet = tstar[np.argmax(np.isfinite(s["p_sensor2"]))]
+
+    fig, (ax1, ax2, ax3) = plt.subplots(1, 3, figsize=(15, 4))
+    ax1.fill_between(d["tstar"], d["p2_5"], d["p97_5"], color="0.8", label="experiment, 2.5-97.5%")
+    ax1.plot(d["tstar"], d["median"], "k-", lw=0.8, label="experiment, median")
+    ax1.plot(tstar, filtered["sensor2"], "C3-", lw=1.2, label="SPH, 1 ms filter")
+    ax1.plot([peak_t], [peak_p], "C3o", ms=5)
+    ax1.set_xlim(1.5, min(tstar.max(), d["tstar"].max()))
+    ax1.set_xlabel("t sqrt(g/H)")
+    ax1.set_ylabel("p / (rho g H)")
+    ax1.set_title("Lobovsky H = 300 mm, sensor 2 (15 mm)", fontsize=9)
+    ax1.legend(fontsize=7)
+    ax1.grid(alpha=0.3)
+    for k, z in (("sensor1", 3), ("sensor2", 15), ("sensor3", 30), ("sensor4", 80)):
+        ax2.plot(tstar, filtered[k], lw=1, label=f"{k}, {z} mm")
+    ax2.set_xlim(1.5, tstar.max())
+    ax2.set_xlabel("t sqrt(g/H)")
+    ax2.set_ylabel("p / (rho g H), 1 ms filter")
+    ax2.set_title("SPH, the four sensors", fontsize=9)
+    ax2.legend(fontsize=7)
+    ax2.grid(alpha=0.3)
+    ax3.plot(tstar, s["F_downstream_wall_x"], "C0-", lw=1, label="SPH, x component")
+    ax3.axhline(0.5 * 1000 * G * H ** 2, color="k", ls=":", lw=1, label="hydrostatic force of the column")
+    ax3.set_xlabel("t sqrt(g/H)")
+    ax3.set_ylabel("force on the downstream wall (N per m)")
+    ax3.set_xlim(1.5, tstar.max())
+    ax3.legend(fontsize=7)
+    ax3.grid(alpha=0.3)
+    png = savefig(fig, args, "lobovsky_sensors.png")
+    md += [
+        "## Lobovsky et al. (2014), H = 300 mm: impact pressure",
+        "",
+        f"configs/lobovsky_h300.yaml, dx = H/100 = 3 mm ({summ['fluid_particles']} fluid particles), "
+        f"{summ['steps']} steps to t = {summ['t']:.2f} s in {summ['wall_seconds']:.0f} s on "
+        f"{summ['threads']} threads. Probes h = 3.9 mm off the wall surface (the scene says why); a probe "
+        "reports NaN while it has no fluid within its support, read here as p = 0 (a dry wall); the signal is "
+        "averaged over the past 1 ms like a sensor.",
+        "",
+        f"![Lobovsky sensors]({png})",
+        "",
+        "| sensor 2, first impact | measured | SPH | target | met |",
+        "|---|---|---|---|---|",
+        f"| peak time, t sqrt(g/H) | {med_t:.3f} (median) | {peak_t:.3f} ({time_err:+.1f}%) | within 5% | "
+        f"{'yes' if time_ok else 'no'} |",
+        f"| peak p / (rho g H) | {lo_peak:.2f} (2.5%) to {hi_peak:.2f} (97.5%) | {peak_p:.2f} | "
+        f"{0.8 * lo_peak:.2f} to {1.2 * hi_peak:.2f} | {'yes' if value_ok else 'no'} |",
+        "",
+        f"The front reaches the probe (first fluid within its support) at t sqrt(g/H) = {wet:.2f}. The measured "
+        "time origin is the gate's start: the gate frees the column over a few hundredths of a second, while "
+        "the scene releases it at once, so the simulated impact comes early by about the gate's delay.",
+        "",
+    ]
+    return time_ok, value_ok, time_err, peak_p
+
+
+# ---- the box (thesis case 1) -------------------------------------------------------------
+
+def box(args, md):
+    tb = read_csv_rows(os.path.join(args.reference, "thesis_box_results.csv"))
+    fig, ax = plt.subplots(figsize=(7, 4))
+    rows = []
+    for run, filt, color in (("box_shepard", "shepard", "C0"), ("box_mls", "mls", "C3")):
+        s = series(args, run)
+        ax.plot(s["t"], s["mean_pressure_all"], "-", color=color, lw=1, label=f"SPH, {filt}, all particles")
+        ax.plot(s["t"], s["mean_pressure_fluid"], ":", color=color, lw=1, label=f"SPH, {filt}, fluid")
+        pts = [r for r in tb if r["quantity"] == "mean_pressure_Pa" and r["filter"] == filt]
+        ax.plot([float(r["t_s"]) for r in pts], [float(r["value"]) for r in pts], "s", color=color, ms=6,
+                mfc="none", label=f"thesis, {filt}")
+        for r in pts:
+            t, v = float(r["t_s"]), float(r["value"])
+            ours = np.interp(t, s["t"], s["mean_pressure_all"])
+            rows.append(f"| {filt} | {t:g} | {v:.1f} | {ours:.1f} | {100 * (ours - v) / v:+.1f}% |")
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel("mean pressure (Pa)")
+    ax.set_title("Box case: mean pressure, Shepard against MLS (alpha = 0.3)", fontsize=9)
+    ax.legend(fontsize=7)
+    ax.grid(alpha=0.3)
+    png = savefig(fig, args, "box_mean_pressure.png")
+
+    # Arrival at the right wall: the front within h of the wall surface (the fluid stands
+    # about h off dynamic boundary particles, so it never reaches the surface itself).
+    wall_surface, h = 3.99 - 0.0075, 0.03903
+    arr_rows = []
+    for run, alpha in (("box_mls", 0.3), ("box_mls_a0", 0.0)):
+        s = series(args, run)
+        t_arr = first_time(s["t"], s["front"], wall_surface - h)
+        th = [float(r["value"]) for r in tb if r["quantity"] == "wall_arrival_s" and float(r["alpha"]) == alpha]
+        arr_rows.append(f"| {alpha:g} | {th[0]:.2f} | {t_arr:.3f} |")
+
+    figs = []
+    for field, label, unit in (("pressure", "pressure", "Pa"), ("velocity", "speed", "m/s")):
+        fig, axes = plt.subplots(2, 3, figsize=(13, 8.2), sharex=True, sharey=True)
+        for row, (run, title) in enumerate((("box_mls", "alpha = 0.3"), ("box_mls_a0", "alpha = 0"))):
+            for col, t in enumerate(cases.BOX_TIMES):
+                t_f, path = frame_near(os.path.join(args.results, run), t)
+                f = read_vtu(path)
+                x, z = f["Points"][:, 0], f["Points"][:, 2]
+                val = f[field] if field == "pressure" else np.linalg.norm(f[field], axis=1)
+                fluid = f["kind"] == 0
+                ax = axes[row, col]
+                ax.scatter(x[~fluid], z[~fluid], s=0.5, c="0.5")
+                sc = ax.scatter(x[fluid], z[fluid], s=1.5, c=val[fluid], cmap="viridis",
+                                vmin=0, vmax=(2.2e4 if field == "pressure" else 7.0))
+                ax.set_title(f"{title}, t = {t_f:.2f} s", fontsize=9)
+                ax.set_aspect("equal")
+                if row == 1:
+                    ax.set_xlabel("x (m)")
+                if col == 0:
+                    ax.set_ylabel("z (m)")
+        fig.colorbar(sc, ax=axes, shrink=0.8, label=f"{label} ({unit})")
+        figs.append(savefig(fig, args, f"box_{label}.png"))
+    md += [
+        "## The thesis' box case (case 1)",
+        "",
+        "configs/dambreak_box.yaml to t = 3.1 s (SPHysics' Case1 as the thesis ran it), with MLS or Shepard "
+        "every 30 steps and alpha = 0.3 or 0. Mean pressure over all particles (walls included), the thesis' "
+        "definition:",
+        "",
+        f"![mean pressure]({png})",
+        "",
+        "| filter | t (s) | thesis (Pa) | ours (Pa) | difference |",
+        "|---|---|---|---|---|",
+    ] + rows + [
+        "",
+        "Arrival at the right wall (our front within h = 0.039 m of the wall surface at x = 3.9825 m):",
+        "",
+        "| alpha | thesis (s) | ours (s) |",
+        "|---|---|---|",
+    ] + arr_rows + [
+        "",
+        "Pressure and speed at the thesis' times, with and without artificial viscosity:",
+        "",
+        f"![pressure]({figs[0]})",
+        "",
+        f"![speed]({figs[1]})",
+        "",
+    ]
+
+
+def read_csv_rows(path):
+    with open(path) as f:
+        lines = [line.strip() for line in f if not line.startswith("#") and line.strip()]
+    names = lines[0].split(",")
+    return [dict(zip(names, line.split(","))) for line in lines[1:]]
+
+
+# ---- resolution study ------------------------------------------------------------------------
+
+def resolution(args, md):
+    L = cases.KO_L
+    tscale = (2 * G / L) ** 0.5
+    d = ref(args, "koshizuka_oka_1996_front.csv")
+    T = np.linspace(0.4, d["T"].max(), 200)
+    curves, rows = {}, []
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for n in cases.KO_RESOLUTIONS:
+        run = "koshizuka_oka" if n == 50 else f"koshizuka_oka_L{n}"
+        s, summ = series(args, run), summary(args, run)
+        curves[n] = np.interp(T / tscale, s["t"], s["front_joined"] / L)
+        err = np.interp(d["T"] / tscale, s["t"], s["front_joined"] / L) / d["Z"] - 1
+        rows.append((n, summ["fluid_particles"], summ["wall_seconds"], 100 * np.max(np.abs(err))))
+        ax.plot(T, curves[n], "-", lw=1, label=f"SPH, L/dx = {n}")
+    ax.plot(d["T"], d["Z"], "ko", ms=4, label="Koshizuka & Oka")
+    ax.set_xlabel("T = t sqrt(2g/L)")
+    ax.set_ylabel("Z = x_front / L")
+    ax.legend(fontsize=7)
+    ax.grid(alpha=0.3)
+    png = savefig(fig, args, "resolution.png")
+    n0, n1, n2 = cases.KO_RESOLUTIONS
+    d01 = np.sqrt(np.mean((curves[n1] - curves[n0]) ** 2))
+    d12 = np.sqrt(np.mean((curves[n2] - curves[n1]) ** 2))
+    order = math.log(d01 / d12) / math.log(n1 / n0) if d12 > 0 else math.inf
+    md += [
+        "## Resolution study (Koshizuka & Oka)",
+        "",
+        "The same scene at three resolutions. Convergence to itself: the rms difference of the joined front "
+        "Z(T) between successive resolutions over 0.4 <= T <= 3.1; separately, the error against the data.",
+        "",
+        f"![resolution]({png})",
+        "",
+        "| L/dx | fluid particles | wall time (s) | worst error vs data |",
+        "|---|---|---|---|",
+    ] + [f"| {n} | {p} | {w:.0f} | {e:.1f}% |" for n, p, w, e in rows] + [
+        "",
+        f"rms |Z({n1}) - Z({n0})| = {d01:.4f}, rms |Z({n2}) - Z({n1})| = {d12:.4f}: the differences shrink "
+        f"with an observed order {order:.2f}. The simulation converges to itself; its remaining difference "
+        "from the data is the release and the experiment, not resolution.",
+        "",
+    ]
+    return order
+
+
+# ---- the report ------------------------------------------------------------------------------
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("--sph", default=os.path.join(ROOT, "build", "apps", "sph", "sph"))
+    p.add_argument("--results", default=os.path.join(ROOT, "results", "validation"))
+    p.add_argument("--docs", default=os.path.join(ROOT, "docs"))
+    p.add_argument("--reference", default=os.path.join(ROOT, "..", "shared", "reference"))
+    p.add_argument("--reuse", action="store_true", help="keep completed runs of the same scene and overrides")
+    args = p.parse_args()
+    args.results = os.path.abspath(args.results)
+    if not os.path.isdir(args.reference):
+        raise SystemExit(f"validate: no reference data at {args.reference} (--reference DIR)")
+    os.makedirs(os.path.join(args.docs, "validation"), exist_ok=True)
+    print(f"validate: runs into {args.results}", flush=True)
+    start = time.time()
+    for run in cases.RUNS:
+        run_case(run, args)
+    head = [
+        "# Validation",
+        "",
+        "Written by `apps/validate/validate.py` (README: the validation command) from the runs it makes; "
+        "every number below is measured by that command, nothing is typed in. Data: ../shared/reference "
+        "(its README gives each file's source). Figures: data as markers, simulation as lines.",
+        "",
+        "**The recommended scheme** (configs/martin_moyce_*.yaml, koshizuka_oka.yaml, cruchaga_g*.yaml, "
+        "lobovsky_h300.yaml): Wendland kernel, h = 1.3 dx on a square lattice, Tait (gamma 7), "
+        "c0 = 20 sqrt(g H), continuity with Fourtakas density diffusion (delta 0.1), artificial viscosity "
+        "alpha = 0.02, dynamic boundary particles (two rows), Verlet with an Euler step every 40, CFL 0.2; "
+        "no density filter. The same settings in every case; the thesis' tables run with the thesis' alpha.",
+        "",
+    ]
+    md = []
+    front_res, delay = fronts(args, md)
+    tables_ok, tables_n, tables_total = thesis_tables(args, md)
+    lob = lobovsky(args, md)
+    box(args, md)
+    order = resolution(args, md)
+    runs = ["| run | what | fluid particles | steps | wall time (s) | status |", "|---|---|---|---|---|---|"]
+    for run in cases.RUNS:
+        sm = summary(args, run.name)
+        runs.append(f"| {run.name} | {run.about} | {sm['fluid_particles']} | {sm['steps']} | "
+                    f"{sm['wall_seconds']:.0f} | {sm['status']} |")
+    worst_front = max(front_res.values())
+    targets = [
+        "## Targets",
+        "",
+        "| target | result | met |",
+        "|---|---|---|",
+        f"| fronts within 10% of each data set over its record | worst {worst_front:.1f}% "
+        f"({', '.join(f'{k}: {v:.1f}%' for k, v in front_res.items())}) | {'yes' if worst_front <= 10 else 'no'} |",
+        f"| the thesis' tables: our error no larger than its SPHysics error | {tables_n} of {tables_total} times "
+        f"| {'yes' if tables_ok else 'no'} |",
+        f"| Lobovsky sensor 2: peak time within 5% of the median's | {lob[2]:+.1f}% | {'yes' if lob[0] else 'no'} |",
+        f"| Lobovsky sensor 2: peak within 0.8 x 2.5% peak and 1.2 x 97.5% peak | {lob[3]:.2f} | "
+        f"{'yes' if lob[1] else 'no'} |",
+        f"| resolution study converges to itself | observed order {order:.2f} | {'yes' if order > 0 else 'no'} |",
+        "",
+    ]
+    md += ["## The runs", "", f"On {os.cpu_count()} cores; the whole validation took {time.time() - start:.0f} s.",
+           ""] + runs + [""]
+    with open(os.path.join(args.docs, "validation.md"), "w") as f:
+        f.write("\n".join(head + targets + md))
+    print(f"validate: wrote {os.path.join(args.docs, 'validation.md')} ({time.time() - start:.0f} s)")
+
+
+if __name__ == "__main__":
+    main()
