@@ -42,4 +42,4 @@ output:
   series_interval: 0.002
   fields: [velocity, pressure, density, kind]
 measurements:
-  front_band: 0.01
+  front_band: 0.02

@@ -42,6 +42,8 @@ sph_test(test_integrators unit)
 sph_test(test_walls physics)
 sph_test(test_riemann physics)
 sph_test(test_shifting physics)
+sph_test(test_measurements physics)
+sph_test(test_validation_front validation)
 
 # The out-of-tree plugin example, built against an installed copy of the framework and
 # run (tests/test_out_of_tree_plugin.sh). Needs the whole build (sph, libsph.so) installed.

@@ -208,3 +208,33 @@ TEST_CASE("mDBC closes DBC's gap between fluid and wall") {
                                                                                         << mdbc / 0.02 << " dx");
   CHECK(mdbc < dbc - 0.1 * 0.02);  // by more than a tenth of dx
 }
+
+// SPHysics' Case1 integrates wall density every 15th step only: the steps that do must
+// find the wall -> fluid lists even when the neighbour lists were built in a step that
+// does not (lists are kept over several steps). Wall densities change in those steps
+// only, and the dam break runs (it once read a list that was never built).
+TEST_CASE("dbc with density_every 15: wall densities change every 15th step, on kept lists") {
+  const Scene scene =
+      load_scene(std::string(SPH_SOURCE_DIR) + "/configs/dambreak_box.yaml", {"physics.boundary.density_every=15"});
+  Simulation<2> sim(scene);
+  auto wall_density_by_id = [&] {
+    const auto& w = sim.state().walls;
+    std::vector<double> rho(w.size() + sim.state().fluid.size());
+    for (std::size_t i = 0; i < w.size(); ++i) rho[w.id[i]] = w.rho[i];
+    return rho;
+  };
+  int changed_off_step = 0, changed_on_step = 0;
+  for (int k = 0; k < 300; ++k) {
+    const auto before = wall_density_by_id();
+    const long step = sim.state().step;  // the step now taken is step + 1
+    sim.advance();
+    const bool changed = wall_density_by_id() != before;
+    if ((step + 1) % 15 == 0)
+      changed_on_step += changed ? 1 : 0;
+    else
+      changed_off_step += changed ? 1 : 0;
+  }
+  CHECK(changed_off_step == 0);
+  CHECK(changed_on_step == 20);
+  CHECK(sim.times().list_builds < 300);  // the lists were kept over steps
+}

@@ -6,7 +6,7 @@
 
 Every run is an ordinary `sph run` of a scene in configs/ (with the overrides in
 cases.py) into RESULTS/NAME; --reuse keeps a run whose folder holds a completed run of
-the same scene and overrides. Debian's python3 with python3-numpy and python3-matplotlib.
+the same scene text and overrides (not a changed `sph` binary: rebuild, then run without it). Debian's python3 with python3-numpy and python3-matplotlib.
 """
 import argparse
 import json
@@ -35,7 +35,8 @@ ROOT = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), 
 
 def run_case(run, args):
     out = os.path.join(args.results, run.name)
-    stamp = json.dumps({"scene": run.scene, "sets": run.sets})
+    with open(os.path.join(ROOT, run.scene)) as f:  # a changed scene file is a different run
+        stamp = json.dumps({"scene": run.scene, "text": f.read(), "sets": run.sets})
     stamp_file = os.path.join(out, "validate_run.json")
     if args.reuse and os.path.exists(stamp_file) and open(stamp_file).read() == stamp:
         if read_summary(out).get("status") == "completed":
@@ -193,12 +194,32 @@ def thesis_tables(args, md):
             arrival = first_time(s["t"], s["front_joined"], x_exp / 100)
             fit_rows.append(f"| {x_exp / 100:g} m | {t:g} s | {arrival:.3f} s | {t * math.sqrt(G / 0.3):.2f} | "
                             f"{arrival * math.sqrt(G / 0.3):.2f} |")
+    fig, axes = plt.subplots(1, 3, figsize=(13, 3.8))
+    for ax, case in zip(axes, ("cruchaga_g1", "cruchaga_g2", "lobovsky_h300")):
+        pts = [r for r in d if r[0] == case]
+        for k, alpha in enumerate(sorted({r[1] for r in pts})):
+            run = "lobovsky_h300_a01" if case == "lobovsky_h300" else f"{case}_a{int(round(alpha * 10))}"
+            s = series(args, run)
+            ax.plot(s["t"], 100 * s["front_joined"], "-", color=f"C{k}", lw=1, label=f"SPH, alpha = {alpha:g}")
+            mine = [r for r in pts if r[1] == alpha]
+            ax.plot([r[2] for r in mine], [r[4] for r in mine], "^", color=f"C{k}", mfc="none", ms=6,
+                    label=f"2D-SPHysics (thesis), alpha = {alpha:g}")
+        ax.plot([r[2] for r in pts], [r[3] for r in pts], "ko", ms=5, label="experiment (thesis' x_exp)")
+        ax.set_xlim(0, max(r[2] for r in pts) * 1.3)
+        ax.set_xlabel("t (s)")
+        ax.set_ylabel("front (cm from the back wall)")
+        ax.set_title(case, fontsize=9)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=6)
+    png = savefig(fig, args, "thesis_fronts.png")
     md += [
         "## The thesis' tables 6.2-6.4",
         "",
         "The thesis' own formula, error = 100 (x_exp - x_sph) / x_exp, at its times, with its x_exp and its "
         "artificial viscosity alpha; our x_sph is the joined front (cm from the back wall). The rest of the "
         "scheme is the recommended one (below), not 2D-SPHysics'.",
+        "",
+        f"![thesis fronts]({png})",
         "",
         "| case | alpha | t (s) | x_exp (cm) | 2D-SPHysics (cm) | its error | ours (cm) | our error | no larger |",
         "|---|---|---|---|---|---|---|---|---|",
@@ -367,6 +388,10 @@ def box(args, md):
                 ax.scatter(x[~fluid], z[~fluid], s=0.5, c="0.5")
                 sc = ax.scatter(x[fluid], z[fluid], s=1.5, c=val[fluid], cmap="viridis",
                                 vmin=0, vmax=(2.2e4 if field == "pressure" else 7.0))
+                surf = os.path.join(args.results, run, "surface", f"surface_{t:.4f}.csv")
+                if os.path.exists(surf):  # the free-surface particles the run detected
+                    sf = read_csv(surf)
+                    ax.plot(sf["x"], sf["z"], "r.", ms=1.2)
                 ax.set_title(f"{title}, t = {t_f:.2f} s", fontsize=9)
                 ax.set_aspect("equal")
                 if row == 1:
@@ -394,7 +419,8 @@ def box(args, md):
         "|---|---|---|",
     ] + arr_rows + [
         "",
-        "Pressure and speed at the thesis' times, with and without artificial viscosity:",
+        "Pressure and speed at the thesis' times, with and without artificial viscosity; red dots: the "
+        "free-surface particles the run wrote (`measurements.surface_times`):",
         "",
         f"![pressure]({figs[0]})",
         "",

@@ -72,6 +72,9 @@ class BoundaryModel {
   // Whether wall densities evolve by continuity in the step now being taken (s.step is the
   // count of completed steps); when false the wall density rate is zero for the whole step.
   virtual bool walls_evolve_density(const State<D>& s) const = 0;
+  // Whether they do in any step: neighbour lists, kept over several steps, then always
+  // include the wall -> fluid lists that a later step of the same lists may need.
+  virtual bool walls_may_evolve_density() const { return false; }
   // After every integrator update, before the equation of state: wall density constraints.
   virtual void after_update(State<D>& s, const Kernel<D>& kernel) const = 0;
   virtual bool walls_in_pairs() const { return true; }

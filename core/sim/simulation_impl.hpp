@@ -254,7 +254,7 @@ void Simulation<D>::sort_neighbours() {
   s_.grid.cover(lo, hi, radius);
   f.gather(s_.grid.sort(f.r, s_.fluid_cells));
   s_.walls.gather(s_.grid.sort(s_.walls.r, s_.wall_cells));
-  const bool walls_evolve = model_.boundary->walls_evolve_density(s_);
+  const bool walls_evolve = model_.boundary->walls_may_evolve_density();
   // Walls in the pair loops, or (repulsive walls) in their own list and in no pair loop.
   const bool in_pairs = model_.boundary->walls_in_pairs();
   NeighbourList& to_walls = in_pairs ? s_.fluid_walls : s_.fluid_repulsive;

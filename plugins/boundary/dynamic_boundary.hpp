@@ -18,6 +18,7 @@ class DynamicBoundary final : public BoundaryModel<D> {
  public:
   DynamicBoundary(bool clamp, long density_every) : clamp_(clamp), every_(density_every) {}
   bool walls_evolve_density(const State<D>& s) const override { return (s.step + 1) % every_ == 0; }
+  bool walls_may_evolve_density() const override { return true; }
   void after_update(State<D>& s, const Kernel<D>&) const override {
     if (!clamp_) return;
     for (double& rho : s.walls.rho) rho = std::max(rho, s.rho0);
