@@ -7,7 +7,11 @@
 # x = 3.99 m (right), the outer rows dx/2 behind them (x = 0, z = 0, x = 4.005 m).
 # c0 = 10 sqrt(g 2 m) = 44.3 m/s; Wendland kernel; alpha = 0.3; XSPH eps = 0.5;
 # MLS filter every 30 steps; predictor-corrector with the Monaghan & Kos time step,
-# CFL 0.2. Time origin: the column is released at t = 0 (no gate).
+# CFL 0.2. SPHysics integrates the wall density only every 15th step
+# (physics.boundary.density_every = 15): that reproduces its mean pressures (table 6.1)
+# within 5%, where walls integrated every step compress under the flow and give 70% more
+# at 1.59 s; but then fluid particles slip past the inner wall rows. This scene keeps
+# the walls tight (every step); docs/validation.md runs both. Time origin: the column is released at t = 0 (no gate).
 # Sources: ../shared/SEED-SUMMARY.md; SPHysics 2D v2.2 Case1. SPHysics has 4322 fluid
 # and 801 wall particles; this lattice gives 4290 and 798 (the same column volume).
 schema_version: 1

@@ -59,6 +59,15 @@ RUNS = [
         about="thesis case 1: Shepard every 30 steps, alpha = 0.3"),
     Run("box_mls_a0", "configs/dambreak_box.yaml", _box + ["physics.viscosity.alpha=0"],
         about="thesis case 1: MLS, alpha = 0 (no viscosity)"),
+    # As SPHysics: wall density integrated every 15th step only.
+    Run("box_mls_w15", "configs/dambreak_box.yaml", _box + ["physics.boundary.density_every=15"],
+        about="thesis case 1: MLS, alpha = 0.3, wall density every 15 steps (SPHysics)"),
+    Run("box_shepard_w15", "configs/dambreak_box.yaml",
+        _box + ["physics.density_filter.type=shepard", "physics.boundary.density_every=15"],
+        about="thesis case 1: Shepard, alpha = 0.3, wall density every 15 steps (SPHysics)"),
+    Run("box_mls_a0_w15", "configs/dambreak_box.yaml",
+        _box + ["physics.viscosity.alpha=0", "physics.boundary.density_every=15"],
+        about="thesis case 1: MLS, alpha = 0, wall density every 15 steps (SPHysics)"),
 ]
 
 # Front data sets: (run, reference file, length scale a (m), time scale T/t (1/s), label).

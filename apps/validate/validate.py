@@ -344,35 +344,37 @@ def lobovsky(args, md):
 
 def box(args, md):
     tb = read_csv_rows(os.path.join(args.reference, "thesis_box_results.csv"))
-    fig, ax = plt.subplots(figsize=(7, 4))
+    fig, axes = plt.subplots(1, 2, figsize=(13, 4), sharey=True)
     rows = []
-    for run, filt, color in (("box_shepard", "shepard", "C0"), ("box_mls", "mls", "C3")):
-        s = series(args, run)
-        ax.plot(s["t"], s["mean_pressure_all"], "-", color=color, lw=1, label=f"SPH, {filt}, all particles")
-        ax.plot(s["t"], s["mean_pressure_fluid"], ":", color=color, lw=1, label=f"SPH, {filt}, fluid")
-        pts = [r for r in tb if r["quantity"] == "mean_pressure_Pa" and r["filter"] == filt]
-        ax.plot([float(r["t_s"]) for r in pts], [float(r["value"]) for r in pts], "s", color=color, ms=6,
-                mfc="none", label=f"thesis, {filt}")
-        for r in pts:
-            t, v = float(r["t_s"]), float(r["value"])
-            ours = np.interp(t, s["t"], s["mean_pressure_all"])
-            rows.append(f"| {filt} | {t:g} | {v:.1f} | {ours:.1f} | {100 * (ours - v) / v:+.1f}% |")
-    ax.set_xlabel("t (s)")
-    ax.set_ylabel("mean pressure (Pa)")
-    ax.set_title("Box case: mean pressure, Shepard against MLS (alpha = 0.3)", fontsize=9)
-    ax.legend(fontsize=7)
-    ax.grid(alpha=0.3)
+    walls = (("", "walls every step (the scene)"), ("_w15", "walls every 15th step (SPHysics)"))
+    for ax, (suffix, wall_label) in zip(axes, walls):
+        for run, filt, color in (("box_shepard", "shepard", "C0"), ("box_mls", "mls", "C3")):
+            s = series(args, run + suffix)
+            ax.plot(s["t"], s["mean_pressure_all"], "-", color=color, lw=1, label=f"SPH, {filt}, all particles")
+            ax.plot(s["t"], s["mean_pressure_fluid"], ":", color=color, lw=1, label=f"SPH, {filt}, fluid")
+            pts = [r for r in tb if r["quantity"] == "mean_pressure_Pa" and r["filter"] == filt]
+            ax.plot([float(r["t_s"]) for r in pts], [float(r["value"]) for r in pts], "s", color=color, ms=6,
+                    mfc="none", label=f"thesis, {filt}")
+            for r in pts:
+                t, v = float(r["t_s"]), float(r["value"])
+                ours = np.interp(t, s["t"], s["mean_pressure_all"])
+                rows.append(f"| {wall_label} | {filt} | {t:g} | {v:.1f} | {ours:.1f} | {100 * (ours - v) / v:+.1f}% |")
+        ax.set_xlabel("t (s)")
+        ax.set_title(f"mean pressure, alpha = 0.3, {wall_label}", fontsize=9)
+        ax.grid(alpha=0.3)
+    axes[0].set_ylabel("mean pressure (Pa)")
+    axes[0].legend(fontsize=7)
     png = savefig(fig, args, "box_mean_pressure.png")
 
     # Arrival at the right wall: the front within h of the wall surface (the fluid stands
     # about h off dynamic boundary particles, so it never reaches the surface itself).
     wall_surface, h = 3.99 - 0.0075, 0.03903
     arr_rows = []
-    for run, alpha in (("box_mls", 0.3), ("box_mls_a0", 0.0)):
-        s = series(args, run)
-        t_arr = first_time(s["t"], s["front"], wall_surface - h)
+    for alpha, a_run in ((0.3, "box_mls"), (0.0, "box_mls_a0")):
         th = [float(r["value"]) for r in tb if r["quantity"] == "wall_arrival_s" and float(r["alpha"]) == alpha]
-        arr_rows.append(f"| {alpha:g} | {th[0]:.2f} | {t_arr:.3f} |")
+        ours = [first_time(series(args, a_run + sfx)["t"], series(args, a_run + sfx)["front"], wall_surface - h)
+                for sfx, _ in walls]
+        arr_rows.append(f"| {alpha:g} | {th[0]:.2f} | {ours[0]:.3f} | {ours[1]:.3f} |")
 
     figs = []
     for field, label, unit in (("pressure", "pressure", "Pa"), ("velocity", "speed", "m/s")):
@@ -404,19 +406,27 @@ def box(args, md):
         "## The thesis' box case (case 1)",
         "",
         "configs/dambreak_box.yaml to t = 3.1 s (SPHysics' Case1 as the thesis ran it), with MLS or Shepard "
-        "every 30 steps and alpha = 0.3 or 0. Mean pressure over all particles (walls included), the thesis' "
+        "every 30 steps and alpha = 0.3 or 0, the walls' density integrated every step (the scene) or every "
+        "15th step as SPHysics does. Mean pressure over all particles (walls included), the thesis' "
         "definition:",
         "",
         f"![mean pressure]({png})",
         "",
-        "| filter | t (s) | thesis (Pa) | ours (Pa) | difference |",
-        "|---|---|---|---|---|",
+        "| walls | filter | t (s) | thesis (Pa) | ours (Pa) | difference |",
+        "|---|---|---|---|---|---|",
     ] + rows + [
+        "",
+        "Integrated every step, the dynamic boundary particles of the floor compress under the flow (its inner "
+        "row carries several times the hydrostatic pressure after 1 s), and the mean over all particles, which "
+        "counts them, comes out far above the thesis' after the impact while the fluid's own mean stays close. "
+        "Every 15th step, as SPHysics, the walls respond 15 times more slowly: the mean pressures match the "
+        "thesis, but the walls hold less tightly, and fluid particles slip past the inner wall rows (the "
+        "scene keeps the tight walls; test_dambreak_box checks that no particle crosses them).",
         "",
         "Arrival at the right wall (our front within h = 0.039 m of the wall surface at x = 3.9825 m):",
         "",
-        "| alpha | thesis (s) | ours (s) |",
-        "|---|---|---|",
+        "| alpha | thesis (s) | ours, walls every step (s) | ours, every 15th (s) |",
+        "|---|---|---|---|",
     ] + arr_rows + [
         "",
         "Pressure and speed at the thesis' times, with and without artificial viscosity; red dots: the "
