@@ -14,6 +14,7 @@
 #include <vector>
 
 #include <doctest/doctest.h>
+#include <fmt/format.h>
 
 #include "core/scene/scene.hpp"
 #include "core/sim/simulation.hpp"
@@ -22,13 +23,12 @@ using namespace sph;
 
 TEST_CASE("Koshizuka & Oka at L/25: the front follows the experiment") {
   const double L = 0.146, g = 9.81, dx = L / 25, half = 0.5 * dx;
-  auto vec = [](double a, double b) { return "[" + std::to_string(a) + "," + std::to_string(b) + "]"; };
   // The validation scenes' geometry at another dx (apps/validate/cases.py, column_sets).
-  const Scene scene =
-      load_scene(std::string(SPH_SOURCE_DIR) + "/configs/koshizuka_oka.yaml",
-                 {"dx=" + std::to_string(dx), "geometry.tank.min=" + vec(-half, -half),
-                  "geometry.tank.max=" + vec(4 * L + half, 0.4), "geometry.fluid_blocks[0].min=" + vec(half, half),
-                  "geometry.fluid_blocks[0].max=" + vec(L - half, 2 * L - half)});
+  const Scene scene = load_scene(std::string(SPH_SOURCE_DIR) + "/configs/koshizuka_oka.yaml",
+                                 {fmt::format("dx={}", dx), fmt::format("geometry.tank.min=[{},{}]", -half, -half),
+                                  fmt::format("geometry.tank.max=[{},{}]", 4 * L + half, 0.4),
+                                  fmt::format("geometry.fluid_blocks[0].min=[{},{}]", half, half),
+                                  fmt::format("geometry.fluid_blocks[0].max=[{},{}]", L - half, 2 * L - half)});
   std::ifstream in(std::string(SPH_SOURCE_DIR) + "/tests/data/koshizuka_oka_1996_front.csv");
   REQUIRE(in);
   std::vector<double> T, Z;

@@ -70,13 +70,14 @@ RUNS = [
         about="thesis case 1: MLS, alpha = 0, wall density every 15 steps (SPHysics)"),
 ]
 
-# Front data sets: (run, reference file, length scale a (m), time scale T/t (1/s), label).
+# Front data sets: (run, reference file, length scale a (m), time scale T/t (1/s), label, T's definition).
 FRONT_DATA = [
     ("martin_moyce_2to1", "martin_moyce_1952_2to1.csv", 0.05715, (2 * G / 0.05715) ** 0.5,
-     "Martin & Moyce 2:1, table 2"),
+     "Martin & Moyce 2:1, table 2", "T = t sqrt(2g/a)"),
     ("martin_moyce_2to1", "martin_moyce_1952_2to1_fig3_digitized.csv", 0.05715, (2 * G / 0.05715) ** 0.5,
-     "Martin & Moyce 2:1, figure 3 (a = 2.25 in)"),
+     "Martin & Moyce 2:1, figure 3 (a = 2.25 in)", "T = t sqrt(2g/a)"),
     ("martin_moyce_square", "martin_moyce_1952_square.csv", 0.05715, (G / 0.05715) ** 0.5,
-     "Martin & Moyce square"),
-    ("koshizuka_oka", "koshizuka_oka_1996_front.csv", KO_L, (2 * G / KO_L) ** 0.5, "Koshizuka & Oka"),
+     "Martin & Moyce square", "T = t sqrt(g/a)"),
+    ("koshizuka_oka", "koshizuka_oka_1996_front.csv", KO_L, (2 * G / KO_L) ** 0.5, "Koshizuka & Oka",
+     "T = t sqrt(2g/L)"),
 ]

@@ -125,7 +125,7 @@ def fronts(args, md):
     delay = best_delay(args, mm)
     rows, results = [], {}
     fig, axes = plt.subplots(1, len(cases.FRONT_DATA), figsize=(4.2 * len(cases.FRONT_DATA), 3.8))
-    for ax, (run, refname, a, tscale, label) in zip(axes, cases.FRONT_DATA):
+    for ax, (run, refname, a, tscale, label, tlabel) in zip(axes, cases.FRONT_DATA):
         d, err = front_errors(args, run, refname, a, tscale)
         _, err_d = front_errors(args, run, refname, a, tscale, delay=delay)
         s = series(args, run)
@@ -144,8 +144,8 @@ def fronts(args, md):
                 label=f"SPH delayed {1000 * delay:.0f} ms")
         ax.plot(d["T"], d["Z"], "o", color="k", ms=4, label="experiment")
         ax.set_title(label, fontsize=9)
-        ax.set_xlabel("T (see the data's definition)")
-        ax.set_ylabel("Z = x_front / a")
+        ax.set_xlabel(tlabel)
+        ax.set_ylabel("Z = x_front / a" if "Koshizuka" not in label else "Z = x_front / L")
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=7)
     png = savefig(fig, args, "fronts.png")
@@ -286,6 +286,13 @@ def lobovsky(args, md):
     time_ok = abs(time_err) <= 5
     value_ok = 0.8 * lo_peak <= peak_p <= 1.2 * hi_peak
     wet = tstar[np.argmax(np.isfinite(s["p_sensor2"]))]
+    # The signal from 2 ms after the maximum: without the water-hammer spike of the tip's
+    # first contact (rho c0 u over about a millisecond), for the explanation only.
+    later = window & (tstar > peak_t + 2e-3 * math.sqrt(G / H))
+    j = int(np.argmax(np.where(later, filtered["sensor2"], -np.inf)))
+    late_t, late_p = tstar[j], filtered["sensor2"][j]
+    rise = d["tstar"][np.argmax(d["median"] > 0.2)]
+    raw_peak = np.nanmax(np.where(window, s["p_sensor2"], np.nan)) / scale
 
     fig, (ax1, ax2, ax3) = plt.subplots(1, 3, figsize=(15, 4))
     ax1.fill_between(d["tstar"], d["p2_5"], d["p97_5"], color="0.8", label="experiment, 2.5-97.5%")
@@ -307,7 +314,7 @@ def lobovsky(args, md):
     ax2.legend(fontsize=7)
     ax2.grid(alpha=0.3)
     ax3.plot(tstar, s["F_downstream_wall_x"], "C0-", lw=1, label="SPH, x component")
-    ax3.axhline(0.5 * 1000 * G * H ** 2, color="k", ls=":", lw=1, label="hydrostatic force of the column")
+    ax3.axhline(0.5 * 1000 * G * H ** 2, color="k", ls=":", lw=1, label="scale: 1/2 rho g H^2")
     ax3.set_xlabel("t sqrt(g/H)")
     ax3.set_ylabel("force on the downstream wall (N per m)")
     ax3.set_xlim(1.5, tstar.max())
@@ -332,9 +339,20 @@ def lobovsky(args, md):
         f"| peak p / (rho g H) | {lo_peak:.2f} (2.5%) to {hi_peak:.2f} (97.5%) | {peak_p:.2f} | "
         f"{0.8 * lo_peak:.2f} to {1.2 * hi_peak:.2f} | {'yes' if value_ok else 'no'} |",
         "",
-        f"The front reaches the probe (first fluid within its support) at t sqrt(g/H) = {wet:.2f}. The measured "
-        "time origin is the gate's start: the gate frees the column over a few hundredths of a second, while "
-        "the scene releases it at once, so the simulated impact comes early by about the gate's delay.",
+        f"The fluid reaches the probe (first fluid within its support) at t sqrt(g/H) = {wet:.3f}; the measured "
+        f"median first exceeds 0.2 rho g H at {rise:.3f}: the arrival agrees within "
+        f"{100 * abs(wet - rise) / rise:.1f}% although the scene releases the column at once and the experiment "
+        "lifted a gate. What misses is the shape of the first impact: the simulated maximum is a spike at the "
+        "first contact of the thin tip, a water hammer (its scale is rho c0 u, with c0 = 34 m/s in the scene) "
+        f"that lasts about a millisecond: the probe reads up to {raw_peak:.1f} rho g H before filtering, "
+        "and the 1 ms filter leaves a narrow spike. "
+        f"From 2 ms after that maximum on, the filtered signal peaks at {late_p:.2f} at t sqrt(g/H) = "
+        f"{late_t:.3f} ({100 * (late_t - med_t) / med_t:+.1f}% from the median's peak time), "
+        f"{'inside' if 0.8 * lo_peak <= late_p <= 1.2 * hi_peak else 'outside'} the target band; that number "
+        "is given for the explanation, the targets are judged on the whole signal above. "
+        "What limits it: the weakly compressible model (the spike scales with c0) and one resolution that fits "
+        "the 10-minute budget; the experiment's sensors, 4.2 mm across, and the air cushion soften the real "
+        "first contact.",
         "",
     ]
     return time_ok, value_ok, time_err, peak_p
@@ -485,8 +503,12 @@ def resolution(args, md):
     ] + [f"| {n} | {p} | {w:.0f} | {e:.1f}% |" for n, p, w, e in rows] + [
         "",
         f"rms |Z({n1}) - Z({n0})| = {d01:.4f}, rms |Z({n2}) - Z({n1})| = {d12:.4f}: the differences shrink "
-        f"with an observed order {order:.2f}. The simulation converges to itself; its remaining difference "
-        "from the data is the release and the experiment, not resolution.",
+        f"with an observed order {order:.2f}: the simulation converges to itself. "
+        + ("Refining does not bring it closer to the data (the worst error grows from "
+           f"{rows[0][3]:.1f}% to {rows[-1][3]:.1f}%): the difference from the experiment is not a resolution "
+           "error but the model's release at once against the experiment's plate, and the physics the model "
+           "leaves out (no-slip floor, air)." if rows[-1][3] >= rows[1][3] else
+           "Refining also brings it closer to the data."),
         "",
     ]
     return order
@@ -521,7 +543,14 @@ def main():
         "lobovsky_h300.yaml): Wendland kernel, h = 1.3 dx on a square lattice, Tait (gamma 7), "
         "c0 = 20 sqrt(g H), continuity with Fourtakas density diffusion (delta 0.1), artificial viscosity "
         "alpha = 0.02, dynamic boundary particles (two rows), Verlet with an Euler step every 40, CFL 0.2; "
-        "no density filter. The same settings in every case; the thesis' tables run with the thesis' alpha.",
+        "no density filter. The same settings in every case; the thesis' tables run with the thesis' alpha. "
+        "Recommended resolutions: the column width over 40 to 50 (Martin & Moyce a/40, Koshizuka & Oka "
+        "L/50, Cruchaga 0.114 m/50) and H/100 for Lobovsky's impact pressures; the resolution study below "
+        "gives how much the fronts still change from L/50 to L/100.",
+        "",
+        "In the test suite, tests/test_validation_front.cpp runs Koshizuka & Oka at L/25 (a few seconds) and "
+        "checks its front against the data (8% behind to 30% ahead at that resolution); "
+        "tests/test_measurements.cpp checks the probes, wall forces and free surface on a hydrostatic tank.",
         "",
     ]
     md = []
