@@ -11,7 +11,10 @@
 # (physics.boundary.density_every = 15): that reproduces its mean pressures (table 6.1)
 # within 5%, where walls integrated every step compress under the flow and give 70% more
 # at 1.59 s; but then fluid particles slip past the inner wall rows. This scene keeps
-# the walls tight (every step); docs/validation.md runs both. Time origin: the column is released at t = 0 (no gate).
+# the walls tight (every step); docs/validation.md runs both.
+# Variants the validation runs (apps/validate/cases.py), to t = 3.1 s: --set end_time=3.1
+# with physics.density_filter.type=shepard (Shepard instead of MLS), physics.viscosity.alpha=0
+# (no viscosity), physics.boundary.density_every=15 (walls as SPHysics). Time origin: the column is released at t = 0 (no gate).
 # Sources: ../shared/SEED-SUMMARY.md; SPHysics 2D v2.2 Case1. SPHysics has 4322 fluid
 # and 801 wall particles; this lattice gives 4290 and 798 (the same column volume).
 schema_version: 1

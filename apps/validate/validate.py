@@ -82,8 +82,15 @@ def savefig(fig, args, name):
     return f"validation/{name}"
 
 
-def pct(x):
-    return "n/a" if x is None or not np.isfinite(x) else f"{x:+.1f}%"
+def decorate(ax, xlabel, ylabel, title=None, legend=7):
+    """Axis labels with units, a light grid, a title and a legend (font size; None: no legend)."""
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    if title:
+        ax.set_title(title, fontsize=9)
+    ax.grid(alpha=0.3)
+    if legend:
+        ax.legend(fontsize=legend)
 
 
 def first_time(t, x, level):
@@ -143,10 +150,7 @@ def fronts(args, md):
         ax.plot(T[keep] + delay * tscale, s["front_joined"][keep] / a, "--", color="C2", lw=1,
                 label=f"SPH delayed {1000 * delay:.0f} ms")
         ax.plot(d["T"], d["Z"], "o", color="k", ms=4, label="experiment")
-        ax.set_title(label, fontsize=9)
-        ax.set_xlabel(tlabel)
-        ax.set_ylabel("Z = x_front / a" if "Koshizuka" not in label else "Z = x_front / L")
-        ax.grid(alpha=0.3)
+        decorate(ax, tlabel, "Z = x_front / a" if "Koshizuka" not in label else "Z = x_front / L", label, None)
     axes[0].legend(fontsize=7)
     png = savefig(fig, args, "fronts.png")
     md += [
@@ -179,6 +183,8 @@ def thesis_tables(args, md):
     d = read_thesis_fronts(args)
     rows, fit_rows = [], []
     no_worse = []
+    sq = ref(args, "martin_moyce_1952_square.csv")
+    mm_g1 = [100 * 0.114 * np.interp(t * math.sqrt(G / 0.114), sq["T"], sq["Z"]) for t in (0.1, 0.2)]
     for case, alpha, t, x_exp, x_th in d:
         run = {"cruchaga_g1": "cruchaga_g1_a", "cruchaga_g2": "cruchaga_g2_a"}.get(case)
         run = f"{run}{int(round(alpha * 10))}" if run else "lobovsky_h300_a01"
@@ -206,11 +212,7 @@ def thesis_tables(args, md):
                     label=f"2D-SPHysics (thesis), alpha = {alpha:g}")
         ax.plot([r[2] for r in pts], [r[3] for r in pts], "ko", ms=5, label="experiment (thesis' x_exp)")
         ax.set_xlim(0, max(r[2] for r in pts) * 1.3)
-        ax.set_xlabel("t (s)")
-        ax.set_ylabel("front (cm from the back wall)")
-        ax.set_title(case, fontsize=9)
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=6)
+        decorate(ax, "t (s)", "front (cm from the back wall)", case, 6)
     png = savefig(fig, args, "thesis_fronts.png")
     md += [
         "## The thesis' tables 6.2-6.4",
@@ -225,7 +227,11 @@ def thesis_tables(args, md):
         "|---|---|---|---|---|---|---|---|---|",
     ] + rows + [
         "",
-        f"Our error is no larger than the thesis' at {sum(no_worse)} of {len(no_worse)} times.",
+        f"Our error is no larger than the thesis' at {sum(no_worse)} of {len(no_worse)} times. "
+        f"Geometry 1 is a square column, a = 0.114 m: Martin & Moyce's square-column data scaled to it put the "
+        f"front at {mm_g1[0]:.1f} cm at 0.1 s and {mm_g1[1]:.1f} cm at 0.2 s, where the thesis' experiment "
+        "gives 19 and 29 cm: at 0.2 s that experiment is slower than Martin & Moyce's, and our front, which "
+        "runs a few percent ahead of Martin & Moyce's (above), is further from it than 2D-SPHysics' was.",
         "",
         "Do the Lobovsky times fit the H = 300 mm case? Its x_exp are the experiment's water-level probes "
         "(../shared/reference/README.md), so the table gives the times the front reaches them. Our release at "
@@ -300,26 +306,15 @@ def lobovsky(args, md):
     ax1.plot(tstar, filtered["sensor2"], "C3-", lw=1.2, label="SPH, 1 ms filter")
     ax1.plot([peak_t], [peak_p], "C3o", ms=5)
     ax1.set_xlim(1.5, min(tstar.max(), d["tstar"].max()))
-    ax1.set_xlabel("t sqrt(g/H)")
-    ax1.set_ylabel("p / (rho g H)")
-    ax1.set_title("Lobovsky H = 300 mm, sensor 2 (15 mm)", fontsize=9)
-    ax1.legend(fontsize=7)
-    ax1.grid(alpha=0.3)
+    decorate(ax1, "t sqrt(g/H)", "p / (rho g H)", "Lobovsky H = 300 mm, sensor 2 (15 mm)")
     for k, z in (("sensor1", 3), ("sensor2", 15), ("sensor3", 30), ("sensor4", 80)):
         ax2.plot(tstar, filtered[k], lw=1, label=f"{k}, {z} mm")
     ax2.set_xlim(1.5, tstar.max())
-    ax2.set_xlabel("t sqrt(g/H)")
-    ax2.set_ylabel("p / (rho g H), 1 ms filter")
-    ax2.set_title("SPH, the four sensors", fontsize=9)
-    ax2.legend(fontsize=7)
-    ax2.grid(alpha=0.3)
+    decorate(ax2, "t sqrt(g/H)", "p / (rho g H), 1 ms filter", "SPH, the four sensors")
     ax3.plot(tstar, s["F_downstream_wall_x"], "C0-", lw=1, label="SPH, x component")
     ax3.axhline(0.5 * 1000 * G * H ** 2, color="k", ls=":", lw=1, label="scale: 1/2 rho g H^2")
-    ax3.set_xlabel("t sqrt(g/H)")
-    ax3.set_ylabel("force on the downstream wall (N per m)")
     ax3.set_xlim(1.5, tstar.max())
-    ax3.legend(fontsize=7)
-    ax3.grid(alpha=0.3)
+    decorate(ax3, "t sqrt(g/H)", "force on the downstream wall (N per m)")
     png = savefig(fig, args, "lobovsky_sensors.png")
     md += [
         "## Lobovsky et al. (2014), H = 300 mm: impact pressure",
@@ -377,11 +372,7 @@ def box(args, md):
                 t, v = float(r["t_s"]), float(r["value"])
                 ours = np.interp(t, s["t"], s["mean_pressure_all"])
                 rows.append(f"| {wall_label} | {filt} | {t:g} | {v:.1f} | {ours:.1f} | {100 * (ours - v) / v:+.1f}% |")
-        ax.set_xlabel("t (s)")
-        ax.set_title(f"mean pressure, alpha = 0.3, {wall_label}", fontsize=9)
-        ax.grid(alpha=0.3)
-    axes[0].set_ylabel("mean pressure (Pa)")
-    axes[0].legend(fontsize=7)
+        decorate(ax, "t (s)", "mean pressure (Pa)", f"mean pressure, alpha = 0.3, {wall_label}", 7 if ax is axes[0] else None)
     png = savefig(fig, args, "box_mean_pressure.png")
 
     # Arrival at the right wall: the front within h of the wall surface (the fluid stands
@@ -481,10 +472,7 @@ def resolution(args, md):
         rows.append((n, summ["fluid_particles"], summ["wall_seconds"], 100 * np.max(np.abs(err))))
         ax.plot(T, curves[n], "-", lw=1, label=f"SPH, L/dx = {n}")
     ax.plot(d["T"], d["Z"], "ko", ms=4, label="Koshizuka & Oka")
-    ax.set_xlabel("T = t sqrt(2g/L)")
-    ax.set_ylabel("Z = x_front / L")
-    ax.legend(fontsize=7)
-    ax.grid(alpha=0.3)
+    decorate(ax, "T = t sqrt(2g/L)", "Z = x_front / L")
     png = savefig(fig, args, "resolution.png")
     n0, n1, n2 = cases.KO_RESOLUTIONS
     d01 = np.sqrt(np.mean((curves[n1] - curves[n0]) ** 2))
@@ -580,8 +568,9 @@ def main():
         f"| resolution study converges to itself | observed order {order:.2f} | {'yes' if order > 0 else 'no'} |",
         "",
     ]
-    md += ["## The runs", "", f"On {os.cpu_count()} cores; the whole validation took {time.time() - start:.0f} s.",
-           ""] + runs + [""]
+    total = sum(summary(args, run.name)["wall_seconds"] for run in cases.RUNS)
+    md += ["## The runs", "", f"On {os.cpu_count()} cores; the runs take {total:.0f} s in all (their wall times, "
+           "below; a rerun with --reuse repeats only the runs whose scene or overrides changed).", ""] + runs + [""]
     with open(os.path.join(args.docs, "validation.md"), "w") as f:
         f.write("\n".join(head + targets + md))
     print(f"validate: wrote {os.path.join(args.docs, 'validation.md')} ({time.time() - start:.0f} s)")

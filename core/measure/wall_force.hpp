@@ -43,13 +43,7 @@ std::array<double, 3> wall_force(const State<D>& s, const Kernel<D>& kernel, con
             if (mine.empty()) continue;
             const auto count = static_cast<std::uint32_t>(mine.size());
             mine.resize(mine.size() + NeighbourList::kPadding, mine.front());
-            detail::PairSums<D> a;
-            a.r0 = f.r[i][0], a.v0 = f.v[i][0];
-            if constexpr (D > 1) a.r1 = f.r[i][1], a.v1 = f.v[i][1];
-            if constexpr (D > 2) a.r2 = f.r[i][2], a.v2 = f.v[i][2];
-            a.rho = f.rho[i];
-            a.c = f.c[i];
-            a.p_rho2 = f.p_rho2[i];
+            detail::PairSums<D> a = detail::own_values(f, static_cast<std::size_t>(i));
             detail::add_pairs<D, K, V, NoDiffusion, Tn, false, false, false>(
                 k, visc, diff, tens, inv_wdp, static_cast<std::uint32_t>(i), a, walls, mine.data(), count);
             for (int d = 0; d < 3; ++d)

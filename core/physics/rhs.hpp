@@ -117,6 +117,19 @@ struct PairSums {
   double acc[3] = {}, xs[3] = {};  // dv_a/dt without gravity, XSPH sum
 };
 
+// Particle i's own values (position, velocity, density, sound speed, p/rho^2), the sums zero.
+template <int D>
+inline PairSums<D> own_values(const ParticleSet<D>& f, std::size_t i) {
+  PairSums<D> a;
+  a.r0 = f.r[i][0], a.v0 = f.v[i][0];
+  if constexpr (D > 1) a.r1 = f.r[i][1], a.v1 = f.v[i][1];
+  if constexpr (D > 2) a.r2 = f.r[i][2], a.v2 = f.v[i][2];
+  a.rho = f.rho[i];
+  a.c = f.c[i];
+  a.p_rho2 = f.p_rho2[i];
+  return a;
+}
+
 // x . y over the first D components.
 template <int D>
 inline double dot3(double x0, double x1, double x2, double y0, double y1, double y2) {
@@ -257,13 +270,7 @@ void fluid_pass(State<D>& s, const K& k, const V& visc, const Diff& diff, const 
   // Each particle is computed alone and the reductions are maxima: same bits for any schedule.
 #pragma omp parallel for schedule(dynamic, 128) reduction(max : max_mu, max_acc2)
   for (long i = 0; i < n; ++i) {
-    PairSums<D> a;
-    a.r0 = f.r[i][0], a.v0 = f.v[i][0];
-    if constexpr (D > 1) a.r1 = f.r[i][1], a.v1 = f.v[i][1];
-    if constexpr (D > 2) a.r2 = f.r[i][2], a.v2 = f.v[i][2];
-    a.rho = f.rho[i];
-    a.c = f.c[i];
-    a.p_rho2 = f.p_rho2[i];
+    PairSums<D> a = own_values(f, static_cast<std::size_t>(i));
     if constexpr (kCorrected)
       for (int d = 0; d < D; ++d)
         for (int e = 0; e < D; ++e) a.corr[3 * d + e] = corr[i](d, e);  // 3 x 3 layout
