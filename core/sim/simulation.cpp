@@ -4,12 +4,14 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
 
 #include <fmt/chrono.h>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <spdlog/sinks/basic_file_sink.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
@@ -111,6 +113,19 @@ int run_dimension(const Scene& scene, const std::filesystem::path& dir, bool pro
                s.fluid.size(), s.walls.size(), scene.dx, scene.h, scene.c0);
   spdlog::info("first dt = {:.4g} s ({}), end time {} s, {} threads", sim.last_dt(), sim.last_dt_criterion(),
                scene.end_time, summary.threads);
+  {  // What a user checks before trusting a run: spacing, masses, domain, cost.
+    auto [m_lo, m_hi] = std::minmax_element(s.fluid.m.begin(), s.fluid.m.end());
+    const Box& dom = scene.domain;
+    const double particles = static_cast<double>(s.fluid.size() + s.walls.size());
+    spdlog::info(
+        "min particle spacing {:.4g} m, fluid mass per particle {:.4g} to {:.4g} kg{}, domain [{}] to [{}] m, "
+        "about {:.0f} MiB of particle arrays, about {:.0f} steps (end time / first dt)",
+        sim.min_spacing(), s.fluid.size() ? *m_lo : 0.0, s.fluid.size() ? *m_hi : 0.0,
+        D == 2 ? " (per m of width)" : "", fmt::join(dom.min.begin(), dom.min.begin() + D, ", "),
+        fmt::join(dom.max.begin(), dom.max.begin() + D, ", "),
+        particles * static_cast<double>(s.fluid.bytes_per_particle()) / (1024.0 * 1024.0),
+        scene.end_time / sim.last_dt());
+  }
 
   std::filesystem::create_directories(dir / "frames");
   io::PvdIndex pvd(dir / "particles.pvd");
@@ -120,23 +135,41 @@ int run_dimension(const Scene& scene, const std::filesystem::path& dir, bool pro
   for (const Probe& p : spec.probes) extra_columns += ",p_" + p.name;
   for (const ForceRegion& r : spec.forces)
     extra_columns += D == 2 ? fmt::format(",F_{0}_x,F_{0}_z", r.name) : fmt::format(",F_{0}_x,F_{0}_y,F_{0}_z", r.name);
-  series << "# t: s; dt: s; energies: J (2D: per m of width); speeds: m/s; front, front_joined, column_height: m; "
+  series << "# t: s; dt: s; energies: J (2D: per m of width); speeds: m/s; mach: max speed / c0; "
+            "front, front_joined, column_height: m; "
             "pressures (p_*): Pa; forces (F_*): N (2D: per m of width)\n"
             "t,dt,step,kinetic_energy,potential_energy,thermal_energy,total_energy,max_speed,front,front_joined,"
-            "column_height,mean_pressure_fluid,mean_pressure_all,max_density_deviation,particles_out,dt_criterion"
+            "column_height,mean_pressure_fluid,mean_pressure_all,max_density_deviation,mach,particles_out,dt_criterion"
          << extra_columns << "\n";
   int frame_no = 0;
   double last_frame_t = -1;
+  bool warned_mach = false, warned_density = false;
   // healthy false: the state that failed, whose positions may be NaN: no neighbour search
   // for the probes and forces, which are written as NaN.
   auto write_series = [&](bool healthy = true) {
     PhaseTimer timer(sim.times().output);
     const Measurements m = sim.measure();
     series << fmt::format(
-        "{:.9g},{:.6g},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.4g},{},{}", s.t,
-        sim.last_dt(), s.step, m.kinetic, m.potential, m.thermal, m.kinetic + m.potential + m.thermal, m.max_speed,
-        m.front, m.front_joined, m.column_height, m.mean_p_fluid, m.mean_p_all, m.max_density_deviation, s.lost.size(),
-        sim.last_dt_criterion());
+        "{:.9g},{:.6g},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.4g},{:.4g},{},{}",
+        s.t, sim.last_dt(), s.step, m.kinetic, m.potential, m.thermal, m.kinetic + m.potential + m.thermal, m.max_speed,
+        m.front, m.front_joined, m.column_height, m.mean_p_fluid, m.mean_p_all, m.max_density_deviation,
+        m.max_speed / scene.c0, s.lost.size(), sim.last_dt_criterion());
+    // Weak compressibility holds while the flow stays below Mach 0.1 (density varies about
+    // Mach^2, 1%): said once each, the first time a limit is passed.
+    if (!warned_mach && m.max_speed > 0.1 * scene.c0) {
+      warned_mach = true;
+      spdlog::warn(
+          "Mach number {:.3f} (max speed {:.3g} m/s, c0 {:.3g} m/s) passes 0.1 at t = {:.4f} s: raise "
+          "fluid.c0 (or c0_coefficient) to at least 10 times the largest speed",
+          m.max_speed / scene.c0, m.max_speed, scene.c0, s.t);
+    }
+    if (!warned_density && m.max_density_deviation > 0.03) {
+      warned_density = true;
+      spdlog::warn(
+          "density varies by {:.1f}% (max |rho/rho0 - 1|) at t = {:.4f} s, beyond 3% (hydrostatic "
+          "compression alone gives about 1% at c0 = 10 sqrt(g H)): raise fluid.c0 or lower time_step.cfl",
+          100 * m.max_density_deviation, s.t);
+    }
     if (healthy) {
       const auto samples = sim.sample();
       for (double p : samples.probe_p) series << fmt::format(",{:.6g}", p);

@@ -81,6 +81,9 @@ class Simulation final : private Stepper<D> {
   void apply_shifting();
 
   Measurements measure() const;
+  // The smallest distance between two particles (fluid-fluid or fluid-wall) in the current
+  // neighbour lists, m; infinity with no pair. The run prints it before step 0.
+  double min_spacing() const;
   // The scene's pressure probes (Pa, NaN where no fluid is within the support) and wall
   // forces (N; 2D: N per m of width), in the order the scene lists them. Rebuilds the
   // neighbour lists when they no longer hold (as the next step would), so sampling does

@@ -474,6 +474,22 @@ Measurements Simulation<D>::measure() const {
 }
 
 template <int D>
+double Simulation<D>::min_spacing() const {
+  const auto n = static_cast<long>(s_.fluid_owned());
+  double min2 = std::numeric_limits<double>::infinity();
+#pragma omp parallel for schedule(static) reduction(min : min2)
+  for (long i = 0; i < n; ++i) {
+    for (std::uint32_t q = s_.fluid_fluid.begin(i), e = s_.fluid_fluid.end(i); q < e; ++q)
+      if (s_.fluid_fluid.index[q] != static_cast<std::uint32_t>(i))
+        min2 = std::min(min2, (s_.fluid.r[i] - s_.fluid.r[s_.fluid_fluid.index[q]]).squaredNorm());
+    for (const NeighbourList* l : {&s_.fluid_walls, &s_.fluid_repulsive})
+      for (std::uint32_t q = l->begin(i), e = l->end(i); q < e; ++q)
+        min2 = std::min(min2, (s_.fluid.r[i] - s_.walls.r[l->index[q]]).squaredNorm());
+  }
+  return std::sqrt(min2);
+}
+
+template <int D>
 typename Simulation<D>::Samples Simulation<D>::sample() {
   const MeasurementSpec& spec = scene_.measurements;
   Samples out;
