@@ -8,11 +8,23 @@ import numpy as np
 _TYPES = {"Float64": np.float64, "Float32": np.float32, "Int32": np.int32, "Int64": np.int64, "UInt8": np.uint8}
 
 
+def _lines(path):
+    """The header and data lines of a CSV with '#' comment lines."""
+    with open(path) as f:
+        return [line.rstrip("\n") for line in f if not line.startswith("#") and line.strip()]
+
+
+def read_rows(path):
+    """A CSV with '#' comment lines and a header row -> list of dicts of column -> text."""
+    rows = _lines(path)
+    names = rows[0].split(",")
+    return [dict(zip(names, r.split(","))) for r in rows[1:]]
+
+
 def read_csv(path):
     """A CSV with '#' comment lines and a header row -> dict of column -> numpy array
     (numeric columns only; 'nan' reads as NaN)."""
-    with open(path) as f:
-        rows = [line.rstrip("\n") for line in f if not line.startswith("#") and line.strip()]
+    rows = _lines(path)
     names = rows[0].split(",")
     cells = [r.split(",") for r in rows[1:]]
     out = {}

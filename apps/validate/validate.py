@@ -12,6 +12,7 @@ import argparse
 import json
 import math
 import os
+import shutil
 import subprocess
 import sys
 import time
@@ -26,7 +27,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import cases  # noqa: E402
 from cases import G  # noqa: E402
-from sphio import frame_near, read_csv, read_summary, read_vtu  # noqa: E402
+from sphio import frame_near, read_csv, read_rows, read_summary, read_vtu  # noqa: E402
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 
@@ -43,7 +44,7 @@ def run_case(run, args):
             print(f"  {run.name}: reused {out}", flush=True)
             return out
     if os.path.isdir(out):  # sph run would move it aside; a validation rerun replaces it
-        subprocess.run(["rm", "-rf", out], check=True)
+        shutil.rmtree(out)
     cmd = [args.sph, "run", os.path.join(ROOT, run.scene), "-o", out, "-q"]
     if run.sets:
         cmd += ["--set"] + run.sets
@@ -250,13 +251,9 @@ def thesis_tables(args, md):
 
 
 def read_thesis_fronts(args):
-    rows = []
-    with open(os.path.join(args.reference, "thesis_front_positions.csv")) as f:
-        lines = [line.strip() for line in f if not line.startswith("#") and line.strip()]
-    for line in lines[1:]:
-        case, alpha, t, x_exp, x_th = line.split(",")
-        rows.append((case, float(alpha), float(t), float(x_exp), float(x_th)))
-    return rows
+    """(case, alpha, t (s), x_exp (cm), x_sph of the thesis (cm)) of tables 6.2-6.4."""
+    return [(r["case"], float(r["alpha"]), float(r["t_s"]), float(r["x_exp_cm"]), float(r["x_sph_thesis_cm"]))
+            for r in read_rows(os.path.join(args.reference, "thesis_front_positions.csv"))]
 
 
 # ---- Lobovsky: pressure at the downstream wall ------------------------------------------
@@ -356,7 +353,7 @@ def lobovsky(args, md):
 # ---- the box (thesis case 1) -------------------------------------------------------------
 
 def box(args, md):
-    tb = read_csv_rows(os.path.join(args.reference, "thesis_box_results.csv"))
+    tb = read_rows(os.path.join(args.reference, "thesis_box_results.csv"))
     fig, axes = plt.subplots(1, 2, figsize=(13, 4), sharey=True)
     rows = []
     walls = (("", "walls every step (the scene)"), ("_w15", "walls every 15th step (SPHysics)"))
@@ -446,13 +443,6 @@ def box(args, md):
         f"![speed]({figs[1]})",
         "",
     ]
-
-
-def read_csv_rows(path):
-    with open(path) as f:
-        lines = [line.strip() for line in f if not line.startswith("#") and line.strip()]
-    names = lines[0].split(",")
-    return [dict(zip(names, line.split(","))) for line in lines[1:]]
 
 
 # ---- resolution study ------------------------------------------------------------------------

@@ -20,6 +20,14 @@ struct Box {
   std::array<double, 3> min{0, 0, 0}, max{0, 0, 0};
 };
 
+// Whether x lies in the box, faces included (false for NaN coordinates).
+template <int D>
+bool contains(const Box& b, const Vec<D>& x) {
+  for (int d = 0; d < D; ++d)
+    if (!(x[d] >= b.min[d] && x[d] <= b.max[d])) return false;
+  return true;
+}
+
 struct FluidBlock {
   Box box;
   std::array<double, 3> velocity{0, 0, 0};  // initial velocity, m/s

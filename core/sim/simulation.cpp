@@ -25,6 +25,13 @@ namespace sph {
 
 namespace {
 
+// Advances `next` past the times (ascending) reached at t; true if it passed any.
+bool passed(const std::vector<double>& times, std::size_t& next, double t) {
+  const std::size_t from = next;
+  while (next < times.size() && t >= times[next] - 1e-12) ++next;
+  return next != from;
+}
+
 template <int D>
 io::Frame make_frame(const State<D>& s, const std::vector<std::string>& fields) {
   io::Frame fr;
@@ -252,8 +259,8 @@ int run_dimension(const Scene& scene, const std::filesystem::path& dir, bool pro
   write_frame();
   write_surfaces();
   double next_series = scene.series_interval, next_frame = scene.output_interval;
-  std::size_t next_frame_time = 0;  // into scene.frame_times
-  while (next_frame_time < scene.frame_times.size() && scene.frame_times[next_frame_time] <= 1e-12) ++next_frame_time;
+  std::size_t next_frame_time = 0;  // into scene.frame_times; those at t = 0 are the first frame
+  passed(scene.frame_times, next_frame_time, s.t);
   auto last_progress = clock::now();
   const auto run_start = clock::now();
   try {
@@ -264,12 +271,8 @@ int run_dimension(const Scene& scene, const std::filesystem::path& dir, bool pro
         while (next_series <= s.t + 1e-12) next_series += scene.series_interval;
       }
       write_surfaces();
-      bool frame_due = s.t >= next_frame - 1e-12;
-      while (next_frame_time < scene.frame_times.size() && s.t >= scene.frame_times[next_frame_time] - 1e-12) {
-        frame_due = true;
-        ++next_frame_time;
-      }
-      if (frame_due) {
+      const bool at_frame_time = passed(scene.frame_times, next_frame_time, s.t);
+      if (s.t >= next_frame - 1e-12 || at_frame_time) {
         write_frame();
         while (next_frame <= s.t + 1e-12) next_frame += scene.output_interval;
       }

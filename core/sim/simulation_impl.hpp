@@ -302,11 +302,7 @@ void Simulation<D>::remove_lost_particles() {
   ParticleSet<D>& f = s_.fluid;
   const Box& dom = scene_.domain;
   std::vector<std::uint32_t> keep, lost;
-  auto inside = [&](const Vec<D>& x) {
-    for (int d = 0; d < D; ++d)
-      if (!(x[d] >= dom.min[d] && x[d] <= dom.max[d])) return false;  // also catches NaN
-    return true;
-  };
+  auto inside = [&](const Vec<D>& x) { return contains<D>(dom, x); };  // NaN is outside
   long n_out = 0;
   const auto n = static_cast<long>(f.size());
 #pragma omp parallel for schedule(static) reduction(+ : n_out)
@@ -444,19 +440,16 @@ Measurements Simulation<D>::measure() const {
   const double front_top = scene_.floor_z() + spec.front_band;
   const double back = scene_.has_tank ? scene_.tank.min[0] : -std::numeric_limits<double>::infinity();
   const double column_x = back + spec.column_band.value_or(support_);
-  double front = -std::numeric_limits<double>::infinity(), psum = 0, max_v2 = 0;
+  double psum = 0, max_v2 = 0;
   double column = -std::numeric_limits<double>::infinity();
-  std::vector<double> near_floor;
+  std::vector<double> near_floor;  // x of the fluid within front_band of the floor
   for (std::size_t i = 0; i < f.size(); ++i) {
     const double v2 = f.v[i].squaredNorm();
     m.kinetic += 0.5 * f.m[i] * v2;
     m.potential += f.m[i] * g * f.r[i][up];
     if (s_.thermal()) m.thermal += f.m[i] * f.extra[s_.e_field][i];
     max_v2 = std::max(max_v2, v2);
-    if (f.r[i][up] < front_top) {
-      front = std::max(front, f.r[i][0]);
-      near_floor.push_back(f.r[i][0]);
-    }
+    if (f.r[i][up] < front_top) near_floor.push_back(f.r[i][0]);
     if (f.r[i][0] < column_x) column = std::max(column, f.r[i][up]);
     psum += f.p[i];
     m.max_density_deviation = std::max(m.max_density_deviation, std::abs(f.rho[i] / s_.rho0 - 1.0));
@@ -465,7 +458,7 @@ Measurements Simulation<D>::measure() const {
   for (std::size_t i = 0; i < w.size(); ++i) wsum += w.p[i];
   m.max_speed = std::sqrt(max_v2);
   constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-  m.front = near_floor.empty() ? nan : front;
+  m.front = near_floor.empty() ? nan : *std::max_element(near_floor.begin(), near_floor.end());
   m.front_joined = joined_front(std::move(near_floor), spec.front_gap.value_or(support_));
   m.column_height = std::isfinite(column) ? column - scene_.floor_z() : nan;
   m.mean_p_fluid = f.size() ? psum / static_cast<double>(f.size()) : 0.0;
@@ -503,11 +496,7 @@ typename Simulation<D>::Samples Simulation<D>::sample() {
   const ParticleSet<D>& w = s_.walls;
   std::vector<char> in_box(w.size());
   for (const ForceRegion& region : spec.forces) {
-    for (std::size_t i = 0; i < w.size(); ++i) {
-      bool in = true;
-      for (int d = 0; d < D; ++d) in = in && w.r[i][d] >= region.box.min[d] && w.r[i][d] <= region.box.max[d];
-      in_box[i] = in;
-    }
+    for (std::size_t i = 0; i < w.size(); ++i) in_box[i] = contains<D>(region.box, w.r[i]);
     out.force.push_back(wall_force<D>(s_, model_.kernel, model_.viscosity, model_.tensile, in_box));
   }
   drop_halo();

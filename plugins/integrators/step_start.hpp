@@ -19,7 +19,7 @@ struct StepStart {
     copy(s.fluid.rho, rho);
     copy(s.walls.rho, wall_rho);
     evolved.resize(s.evolved.size());
-    for (std::size_t k = 0; k < s.evolved.size(); ++k) evolved[k] = s.fluid.extra[s.evolved[k][0]];
+    for (std::size_t k = 0; k < s.evolved.size(); ++k) copy(s.fluid.extra[s.evolved[k][0]], evolved[k]);
   }
 
   // A parallel copy (a step's copies are as large as a pass over the particles).
