@@ -10,6 +10,8 @@ add_library(sph_core SHARED
   registry/plugin_loader.cpp
   io/vtk_writer.cpp
   io/run_summary.cpp
+  io/checkpoint.cpp
+  io/append_file.cpp
   scene/scene.cpp
   sim/simulation.cpp
   sim/simulation_2d.cpp

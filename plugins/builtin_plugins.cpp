@@ -61,27 +61,41 @@ std::any for_run_dimension(int dim, F&& f) {
 }
 
 template <template <int> class K>
-PluginEntry kernel_entry(std::string name, std::string summary, std::string reference) {
+PluginEntry kernel_entry(std::string name, std::string summary, std::string reference, std::array<double, 2> h_over_dx,
+                         std::string h_over_dx_why) {
   return {.slot = "kernel",
           .name = std::move(name),
           .summary = std::move(summary),
           .reference = std::move(reference),
           .params = {},
           .dimensions = {1, 2, 3},
-          .make = [](const Params&, const BuildContext& c) {
-            return for_dimension(c.dimension, [&](auto d) { return std::any(Kernel<d()>{K<d()>(c.h)}); });
-          }};
+          .make =
+              [](const Params&, const BuildContext& c) {
+                return for_dimension(c.dimension, [&](auto d) { return std::any(Kernel<d()>{K<d()>(c.h)}); });
+              },
+          .h_over_dx = h_over_dx,
+          .h_over_dx_why = std::move(h_over_dx_why)};
 }
 
 void register_kernels(Registry& r) {
+  // Below h = dx the support 2h holds only the 8 nearest lattice neighbours (2D): the
+  // kernel sums no longer approximate integrals. The upper ends: the cubic spline's
+  // pairing instability (particles clump in pairs) sets in near h = 1.5 dx; the others
+  // have none, and beyond 2.5 dx they only cost more (Dehnen & Aly 2012).
+  const std::string few = "below 1 the support 2h holds too few neighbours for the kernel sums";
+  const std::string cost = few + "; above 2.5 the neighbour count (cost) grows with no gain in accuracy";
   r.add(kernel_entry<WendlandQuintic>("wendland", "Wendland C2 (SPHysics' quintic), support 2h",
-                                      "Wendland (1995); SEED-SUMMARY kernel table (3.23-3.24)"));
-  r.add(kernel_entry<CubicSplineKernel>("cubic_spline", "cubic B-spline, support 2h",
-                                        "Monaghan & Lattanzio (1985); SEED-SUMMARY kernel table (3.21-3.22)"));
+                                      "Wendland (1995); SEED-SUMMARY kernel table (3.23-3.24)", {1.0, 2.5}, cost));
+  r.add(kernel_entry<CubicSplineKernel>(
+      "cubic_spline", "cubic B-spline, support 2h",
+      "Monaghan & Lattanzio (1985); SEED-SUMMARY kernel table (3.21-3.22)", {1.0, 1.5},
+      few + "; above 1.5 the cubic spline's pairing instability clumps particles in pairs (Price 2012)"));
   r.add(kernel_entry<QuadraticKernel>("quadratic", "quadratic, support 2h (a cusp at r = 0)",
-                                      "Johnson et al. (1996); SEED-SUMMARY kernel table (3.19-3.20)"));
+                                      "Johnson et al. (1996); SEED-SUMMARY kernel table (3.19-3.20)", {1.0, 2.5},
+                                      cost));
   r.add(kernel_entry<GaussianKernel>("gaussian", "Gaussian truncated at q = 2 and renormalised for the truncation",
-                                     "Gingold & Monaghan (1977); SEED-SUMMARY kernel table (3.17-3.18)"));
+                                     "Gingold & Monaghan (1977); SEED-SUMMARY kernel table (3.17-3.18)", {1.0, 2.5},
+                                     cost));
 }
 
 void register_eos(Registry& r) {

@@ -44,6 +44,7 @@ sph_test(test_riemann physics)
 sph_test(test_shifting physics)
 sph_test(test_measurements physics)
 sph_test(test_validation_front validation)
+sph_test(test_health reliability)
 
 # The out-of-tree plugin example, built against an installed copy of the framework and
 # run (tests/test_out_of_tree_plugin.sh). Needs the whole build (sph, libsph.so) installed.
@@ -51,3 +52,15 @@ add_test(NAME test_out_of_tree_plugin
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_out_of_tree_plugin.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}
                  ${CMAKE_CXX_COMPILER} ${CMAKE_COMMAND})
 set_tests_properties(test_out_of_tree_plugin PROPERTIES LABELS smoke TIMEOUT 600)
+
+# Kill and resume: a run killed with SIGKILL at a random moment resumes to the same bits
+# (tests/test_resume.sh); SIGTERM stops it with a checkpoint and exit code 5.
+add_test(NAME test_resume
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_resume.sh $<TARGET_FILE:sph> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/resume)
+set_tests_properties(test_resume PROPERTIES LABELS reliability TIMEOUT 600)
+# The command's exit codes and messages for bad input, failures and bad output folders.
+add_test(NAME test_exit_codes
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_exit_codes.sh $<TARGET_FILE:sph> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/exit_codes)
+set_tests_properties(test_exit_codes PROPERTIES LABELS reliability TIMEOUT 300)

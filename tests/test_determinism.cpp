@@ -1,6 +1,6 @@
 // Results must not depend on the number of threads: every loop is a gather and the
 // only reductions are maxima. 300 steps of the box dam break on 1 and on 2 threads
-// must give bit-identical particle states.
+// must give bit-identical particle states, and so must two runs on 2 threads.
 #include <omp.h>
 
 #include <doctest/doctest.h>
@@ -22,9 +22,8 @@ State<2> run_steps(int threads, long steps) {
 
 }  // namespace
 
-TEST_CASE("a run gives the same bits on 1 and 2 threads") {
-  const State<2> a = run_steps(1, 300);
-  const State<2> b = run_steps(2, 300);
+// Particles (id, position, velocity, density) and wall densities that differ in any bit.
+std::size_t differing(const State<2>& a, const State<2>& b) {
   REQUIRE(a.fluid.size() == b.fluid.size());
   CHECK(a.t == b.t);
   std::size_t differ = 0;
@@ -34,5 +33,13 @@ TEST_CASE("a run gives the same bits on 1 and 2 threads") {
       ++differ;
   for (std::size_t i = 0; i < a.walls.size(); ++i)
     if (a.walls.rho[i] != b.walls.rho[i]) ++differ;
-  CHECK(differ == 0);
+  return differ;
+}
+
+TEST_CASE("a run gives the same bits on 1 and 2 threads, and from run to run") {
+  const State<2> a = run_steps(1, 300);
+  const State<2> b = run_steps(2, 300);
+  CHECK(differing(a, b) == 0);
+  const State<2> again = run_steps(2, 300);
+  CHECK(differing(b, again) == 0);
 }

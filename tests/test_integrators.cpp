@@ -60,7 +60,7 @@ TEST_CASE("every integrator: free fall is exact") {
     p.g = Vec<2>(0.5, -9.81);
     State<2> s = one_particle(Vec<2>(1.0, 2.0), Vec<2>(3.0, 4.0));
     const double dt = 1e-3;
-    for (int k = 0; k < 1000; ++k) integ->step(s, dt, p);
+    for (int k = 0; k < 1000; ++k, ++s.step) integ->step(s, dt, p);  // s.step: as the run loop counts
     const double t = 1.0;
     const Vec<2> r = Vec<2>(1.0, 2.0) + Vec<2>(3.0, 4.0) * t + 0.5 * p.g * t * t;
     const Vec<2> v = Vec<2>(3.0, 4.0) + p.g * t;
@@ -80,7 +80,7 @@ TEST_CASE("every integrator: its order on a harmonic oscillator with a decaying 
       p.lambda = 0.7;
       State<2> s = one_particle(Vec<2>(1.0, 0.0), Vec<2>(0.0, 2.0 * M_PI));
       const double dt = 1.0 / n;
-      for (int k = 0; k < n; ++k) integ->step(s, dt, p);
+      for (int k = 0; k < n; ++k, ++s.step) integ->step(s, dt, p);
       dts.push_back(dt);
       err_r.push_back((s.fluid.r[0] - Vec<2>(1.0, 0.0)).norm());  // back where it started
       err_v.push_back((s.fluid.v[0] - Vec<2>(0.0, 2.0 * M_PI)).norm());

@@ -23,6 +23,7 @@
 #include "core/physics/slots.hpp"
 #include "core/registry/registry.hpp"
 #include "core/scene/scene.hpp"
+#include "core/sim/simulation.hpp"
 #include "plugins/kernels/kernel.hpp"
 #include "plugins/viscosity/viscosity.hpp"
 
@@ -954,5 +955,101 @@ TEST_CASE("configs/dambreak_box.yaml loads") {
   } catch (const SceneError& e) {
     REQUIRE(e.issues().size() == 1);
     CHECK(contains(e.issues()[0].file, "no_such_scene.yaml"));
+  }
+}
+
+// ---- values the physics cannot run with, and geometry that cannot be built -----------
+
+TEST_CASE("c0 that is not positive is refused") {
+  for (const char* value : {"0", "-10"}) {
+    CAPTURE(value);
+    const std::string text = with_line("  c0: 44.3", std::string("  c0: ") + value);
+    const auto issues = issues_of(text);
+    REQUIRE(issues.size() == 1);
+    CHECK(issues[0].path == "fluid.c0");
+    CHECK(issues[0].line == line_of(text, std::string("c0: ") + value));
+    CHECK(contains(issues[0].message, "(0, inf)"));
+  }
+}
+
+TEST_CASE("h_over_dx outside what the kernel supports is refused, naming the kernel's range") {
+  SUBCASE("the cubic spline above 1.5 (pairing instability)") {
+    std::string text = with_line("  kernel: wendland", "  kernel: cubic_spline");
+    text = with_line("h_over_dx: 1.3", "h_over_dx: 1.8", text);
+    const auto issues = issues_of(text);
+    REQUIRE(issues.size() == 1);
+    CHECK(issues[0].path == "h_over_dx");
+    CHECK(issues[0].line == line_of(text, "h_over_dx: 1.8"));
+    CHECK(contains(issues[0].message, "[1, 1.5]"));
+    CHECK(contains(issues[0].message, "cubic_spline"));
+    CHECK(contains(issues[0].message, "pairing"));
+  }
+  SUBCASE("the same h_over_dx is sound for Wendland") {
+    const Scene s = load_scene_text(with_line("h_over_dx: 1.3", "h_over_dx: 1.8"), "test.yaml");
+    CHECK(s.h == doctest::Approx(1.8 * 0.03));
+  }
+  SUBCASE("any kernel below 1") {
+    const auto issues = issues_of(with_line("h_over_dx: 1.3", "h_over_dx: 0.8"));
+    REQUIRE(issues.size() == 1);
+    CHECK(contains(issues[0].message, "too few neighbours"));
+  }
+  SUBCASE("from --set, located at the override") {
+    const auto issues = issues_of(kScene, {"h_over_dx=3"});
+    REQUIRE(issues.size() == 1);
+    CHECK(issues[0].file == "--set h_over_dx");
+  }
+}
+
+TEST_CASE("fluid blocks the tank or dx cannot hold are refused; the walls carve what they overlap") {
+  SUBCASE("a block wholly outside the tank") {
+    const std::string text = with_line("    - min: [0.03, 0.03]", "    - min: [1.2, 0.03]",
+                                       with_line("      max: [0.3, 0.6]", "      max: [1.5, 0.6]"));
+    const auto issues = issues_of(text);
+    REQUIRE(issues.size() == 1);
+    CHECK(issues[0].path == "geometry.fluid_blocks[0]");
+    CHECK(issues[0].line == line_of(text, "min: [1.2"));
+    CHECK(contains(issues[0].message, "wholly outside the tank"));
+  }
+  SUBCASE("a block wholly inside the floor") {
+    const std::string text = with_line("    - min: [0.03, 0.03]", "    - min: [0.3, -0.02]",
+                                       with_line("      max: [0.3, 0.6]", "      max: [0.6, 0.02]"));
+    const auto issues = issues_of(text);
+    REQUIRE(issues.size() == 1);
+    CHECK(issues[0].path == "geometry.fluid_blocks[0]");
+    CHECK(contains(issues[0].message, "wholly inside the tank's walls"));
+  }
+  SUBCASE("a block thinner than dx") {
+    const auto issues = issues_of(with_line("      max: [0.3, 0.6]", "      max: [0.3, 0.05]"));
+    REQUIRE(issues.size() == 1);
+    CHECK(issues[0].path == "geometry.fluid_blocks[0]");
+    CHECK(contains(issues[0].message, "less than dx"));
+    CHECK(contains(issues[0].message, "along z"));
+  }
+  SUBCASE("a flat block (min = max) is a single row") {
+    const Scene s = load_scene_text(with_line("      max: [0.3, 0.6]", "      max: [0.3, 0.03]"), "test.yaml");
+    CHECK(lattice_points<2>(s.fluid_blocks[0].box, s.dx, s.lattice).size() == 10);  // x = 0.03 ... 0.30
+  }
+  SUBCASE("a block reaching into the left wall loses the column beyond the wall surface") {
+    // Tank inner wall rows at x = 0.015, wall surface dx/2 further in, at 0.03: the
+    // lattice column at x = 0 lies in the wall, the one at x = 0.03 on its surface.
+    const std::string text = with_line("    - min: [0.03, 0.03]", "    - min: [0.0, 0.03]");
+    const Scene s = load_scene_text(text, "test.yaml");
+    const std::size_t rows = 20;  // z = 0.03 ... 0.60
+    CHECK(s.fluid_blocks[0].carved == rows);
+    const std::size_t all = lattice_points<2>(s.fluid_blocks[0].box, s.dx, s.lattice).size();
+    Simulation<2> sim(s);
+    CHECK(sim.state().fluid.size() == all - rows);
+    for (const Vec<2>& x : sim.state().fluid.r) CHECK(x[0] >= 0.03 - 1e-12);
+  }
+  SUBCASE("a domain that cuts the tank's walls") {
+    const std::string text = kScene + "domain:\n  min: [0.0, 0.0]\n  max: [1.2, 2.0]\n";
+    const auto issues = issues_of(text);
+    REQUIRE(issues.size() == 1);
+    CHECK(issues[0].path == "domain");
+    CHECK(issues[0].line == line_of(text, "domain:") + 1);
+    CHECK(contains(issues[0].message, "does not hold the tank's walls"));
+    CHECK(contains(issues[0].message, "along x, z"));
+    // Large enough: accepted.
+    CHECK_NOTHROW(load_scene_text(kScene + "domain:\n  min: [-0.1, -0.1]\n  max: [1.2, 2.0]\n", "test.yaml"));
   }
 }

@@ -71,8 +71,14 @@ TEST_CASE("a run that blows up stops with exit code 3 and says why") {
   CHECK(run_scene(scene, RunOptions{dir, false}) == kExitRuntimeFailure);
   const std::string summary = slurp(dir / "summary.json");
   CHECK(summary.find("\"status\": \"failed\"") != std::string::npos);
-  CHECK(summary.find("left the domain") != std::string::npos);
-  CHECK(fs::exists(dir / "particles_out.csv"));
+  // The density bound catches it first, naming the particle, its position and the time.
+  CHECK(summary.find("\"failure_cause\": \"density_bound\"") != std::string::npos);
+  CHECK(summary.find("in particle") != std::string::npos);
+  CHECK(summary.find("at t = ") != std::string::npos);
   CHECK(fs::exists(dir / "series.csv"));
+  // The failed state beside the good frames, which the index alone lists.
+  CHECK(fs::exists(dir / "failed_state.vtu"));
+  CHECK(fs::exists(dir / "frames" / "frame_00000.vtu"));
+  CHECK(slurp(dir / "particles.pvd").find("failed") == std::string::npos);
   fs::remove_all(dir);
 }

@@ -25,7 +25,7 @@ std::vector<std::string> wall_overrides(const std::string& model) {
   return builtin_registry().overrides_choosing("boundary", model);
 }
 
-// A block of water (width x height, m; under dx = 0.01 m: one particle) thrown at velocity v inside a
+// A block of water (width x height, m; 0 x 0: one particle) thrown at velocity v inside a
 // 0.6 m x 0.6 m tank; the domain reaches 2 m up so that a splash stays in it.
 std::string thrown_block(double vx, double vz, double x0, double width, double height) {
   return "schema_version: 1\nname: thrown\ndimension: 2\ndx: 0.01\nh_over_dx: 1.3\nlattice: cubic\n"
@@ -122,7 +122,7 @@ TEST_CASE("every wall model: a particle thrown at a wall at 5 m/s does not cross
     for (const Throw& th : {Throw{"floor", 0.0, -5.0, 0.3}, Throw{"right wall", 5.0, 0.0, 0.5}}) {
       CAPTURE(th.at);
       const Scene scene =
-          load_scene_text(thrown_block(th.vx, th.vz, th.x0, 0.005, 0.005), "thrown.yaml", wall_overrides(model));
+          load_scene_text(thrown_block(th.vx, th.vz, th.x0, 0.0, 0.0), "thrown.yaml", wall_overrides(model));
       Simulation<2> sim(scene);
       REQUIRE(sim.state().fluid.size() == 1);
       double lowest = 1e9, rightmost = -1e9;

@@ -1,6 +1,7 @@
 // The `sph` command: run, check and list plugins.
 #include <omp.h>
 
+#include <filesystem>
 #include <iostream>
 
 #include <fmt/format.h>
@@ -27,6 +28,8 @@ void print_plugins(const sph::Registry& reg, const std::string& only) {
       fmt::print("  {:<22} {} [{}]\n", name, e.summary, fmt::join(dims, " "));
       if (!e.origin.empty()) fmt::print("  {:<22} from: {}\n", "", e.origin);
       if (!e.reference.empty()) fmt::print("  {:<22} ref: {}\n", "", e.reference);
+      if (e.h_over_dx[1] > 0)
+        fmt::print("  {:<22} sound at h_over_dx in [{}, {}]: {}\n", "", e.h_over_dx[0], e.h_over_dx[1], e.h_over_dx_why);
       for (const auto& p : e.params) {
         fmt::print("  {:<22}   {} ({}{}{}{}): {}\n", "", p.key, p.kind_name(),
                    p.fallback ? ", default " + *p.fallback : (p.required ? ", required" : ""),
@@ -47,11 +50,22 @@ int main(int argc, char** argv) {
   std::vector<std::string> sets, libraries;
   bool quiet = false;
 
+  std::string resume_dir;
   auto* run = app.add_subcommand("run", "run a scene and write its results");
-  run->add_option("scene", scene_file, "scene YAML file")->required();
+  auto* run_scene_opt = run->add_option("scene", scene_file, "scene YAML file");
+  auto* resume_opt = run->add_option("--resume", resume_dir,
+                                     "go on with the run in this results folder from its newest valid checkpoint (its "
+                                     "scene.resolved.yaml; no scene or --set)")
+                         ->excludes(run_scene_opt);
   run->add_option("-o,--output", out_dir, "results folder (default: the scene's output.directory)");
   run->add_option("--set", sets, "override a scene key, e.g. --set physics.viscosity.alpha=0.1")->take_all();
   run->add_flag("-q,--quiet", quiet, "no progress line");
+  run->callback([&] {
+    if (run_scene_opt->count() == 0 && resume_opt->count() == 0)
+      throw CLI::RequiredError("a scene file or --resume DIR");
+    if (resume_opt->count() && (!sets.empty() || !out_dir.empty()))
+      throw CLI::ValidationError("--resume", "continues the run as it was: no --set and no -o");
+  });
 
   auto* check = app.add_subcommand("check", "validate a scene and print it resolved; run nothing");
   check->add_option("scene", scene_file, "scene YAML file")->required();
@@ -107,22 +121,25 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*bench) return sph::run_bench(bench_opt);
+    if (!resume_dir.empty()) scene_file = (std::filesystem::path(resume_dir) / "scene.resolved.yaml").string();
     const sph::Scene scene = sph::load_scene(scene_file, sets);
     if (*check) {
       fmt::print("# {} is valid. Resolved scene (defaults filled in):\n{}", scene_file, scene.resolved_text());
       return 0;
     }
     sph::RunOptions opt;
-    opt.output_dir = out_dir;
+    opt.output_dir = resume_dir.empty() ? out_dir : resume_dir;
     opt.progress = !quiet;
+    opt.resume = !resume_dir.empty();
     const int code = sph::run_scene(scene, opt);
-    const std::string dir = out_dir.empty() ? scene.output_directory : out_dir;
-    if (code == sph::kExitOk || code == sph::kExitRuntimeFailure) {
+    const std::string dir = opt.output_dir.empty() ? scene.output_directory : opt.output_dir.string();
+    if (code == sph::kExitOk || code == sph::kExitRuntimeFailure || code == sph::kExitInterrupted) {
       fmt::print(
-          "\nResults in {}/\n  summary.json        run summary (status, steps, particle-steps/s, provenance)\n"
+          "\nResults in {0}/\n  summary.json        run summary (status, steps, particle-steps/s, provenance)\n"
           "  series.csv          time series: energies, front, mean pressures, particles out\n"
           "  particles.pvd       open in ParaView (File > Open), frames in frames/*.vtu\n"
-          "  scene.resolved.yaml the scene with every default filled in\n  run.log             the log\n",
+          "  scene.resolved.yaml the scene with every default filled in\n  run.log             the log\n"
+          "  checkpoints/        the last two checkpoints: sph run --resume {0} goes on from them\n",
           dir);
     }
     return code;

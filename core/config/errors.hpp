@@ -13,6 +13,7 @@ enum ExitCode : int {
   kExitSceneError = 2,      // the scene file is wrong: nothing was run
   kExitRuntimeFailure = 3,  // the simulation failed while running; work so far is kept
   kExitIoError = 4,         // output could not be written
+  kExitInterrupted = 5,     // stopped by SIGINT or SIGTERM after writing a checkpoint: `sph run --resume DIR`
 };
 
 // One problem in a scene, located in its file.
@@ -37,7 +38,21 @@ class SceneError : public std::runtime_error {
 };
 
 // The simulation cannot go on (NaN, lost particles, ...). Output written so far is kept.
+// `cause` is one word a sweep can tabulate: nan, density_bound, through_walls,
+// out_of_domain, dt_collapse, or other (docs/reliability.md).
 class RuntimeFailure : public std::runtime_error {
+ public:
+  explicit RuntimeFailure(const std::string& message) : RuntimeFailure("other", message) {}
+  RuntimeFailure(std::string cause, const std::string& message)
+      : std::runtime_error(message), cause_(std::move(cause)) {}
+  const std::string& cause() const { return cause_; }
+
+ private:
+  std::string cause_;
+};
+
+// Output that cannot be written (disk full, folder removed, permissions): exit 4.
+class OutputError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };

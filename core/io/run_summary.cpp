@@ -62,6 +62,7 @@ std::string RunSummary::to_json() const {
   str("status", status);
   raw("exit_code", std::to_string(exit_code));
   str("message", message);
+  str("failure_cause", failure_cause);
   str("scene_file", scene_file);
   str("scene_name", scene_name);
   str("scene_hash", scene_hash);

@@ -9,8 +9,9 @@ namespace sph::io {
 
 struct RunSummary {
   std::string scene_file, scene_name, scene_hash;  // hash: FNV-1a 64 of the resolved scene
-  std::string status = "running";                  // completed | failed | running
-  std::string message;                             // failure cause, if any
+  std::string status = "running";                  // completed | failed | interrupted | running
+  std::string message;                             // what failed and how to cure it, if anything did
+  std::string failure_cause;                       // one word (RuntimeFailure::cause), "" unless failed
   int exit_code = 0;
   int dimension = 2;
   double end_time = 0, t = 0;  // s

@@ -5,6 +5,8 @@
 
 #include <fmt/format.h>
 
+#include "core/config/errors.hpp"
+
 namespace sph::io {
 
 namespace {
@@ -20,9 +22,9 @@ void write_text_atomic(const std::filesystem::path& path, const std::string& tex
   const auto tmp = path.string() + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(fmt::format("cannot write {}", tmp));
+    if (!out) throw OutputError(fmt::format("cannot write {}", tmp));
     out << text;
-    if (!out) throw std::runtime_error(fmt::format("write to {} failed", tmp));
+    if (!out) throw OutputError(fmt::format("write to {} failed", tmp));
   }
   std::filesystem::rename(tmp, path);
 }
@@ -66,7 +68,7 @@ void write_vtu(const std::filesystem::path& path, const Frame& frame) {
   const auto tmp = path.string() + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(fmt::format("cannot write {}", tmp));
+    if (!out) throw OutputError(fmt::format("cannot write {}", tmp));
     out.write(xml.data(), static_cast<std::streamsize>(xml.size()));
     for (const auto& b : blocks) {
       out.write(reinterpret_cast<const char*>(&b.bytes), sizeof(b.bytes));
@@ -74,13 +76,22 @@ void write_vtu(const std::filesystem::path& path, const Frame& frame) {
     }
     const std::string tail = "\n</AppendedData>\n</VTKFile>\n";
     out.write(tail.data(), static_cast<std::streamsize>(tail.size()));
-    if (!out) throw std::runtime_error(fmt::format("write to {} failed", tmp));
+    if (!out) throw OutputError(fmt::format("write to {} failed", tmp));
   }
   std::filesystem::rename(tmp, path);
 }
 
 void PvdIndex::add(double time, const std::string& relative_file) {
   entries_.emplace_back(time, relative_file);
+  write();
+}
+
+void PvdIndex::reset(std::vector<std::pair<double, std::string>> entries) {
+  entries_ = std::move(entries);
+  write();
+}
+
+void PvdIndex::write() const {
   std::string xml =
       "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" "
       "byte_order=\"LittleEndian\">\n<Collection>\n";

@@ -32,9 +32,13 @@ class PvdIndex {
  public:
   explicit PvdIndex(std::filesystem::path path) : path_(std::move(path)) {}
   void add(double time, const std::string& relative_file);
+  // The index as a checkpoint recorded it (a resumed run), rewritten.
+  void reset(std::vector<std::pair<double, std::string>> entries);
+  const std::vector<std::pair<double, std::string>>& entries() const { return entries_; }
   const std::filesystem::path& path() const { return path_; }
 
  private:
+  void write() const;
   std::filesystem::path path_;
   std::vector<std::pair<double, std::string>> entries_;
 };

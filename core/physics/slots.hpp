@@ -98,8 +98,11 @@ template <int D>
 class Integrator {
  public:
   virtual ~Integrator() = default;
-  // Advances s by dt (s.t is advanced by the caller). Derivatives in s at entry are
-  // not used: the integrator evaluates what it needs.
+  // Advances s by dt (s.t and s.step are advanced by the caller: s.step counts the steps
+  // completed before this one). Derivatives in s at entry are not used: the integrator
+  // evaluates what it needs. What it keeps between steps lives in the particle sets
+  // (extra fields) or follows from s.step, never in the object: a run resumed from a
+  // checkpoint has a fresh one.
   virtual void step(State<D>& s, double dt, Stepper<D>& stepper) = 0;
   virtual int rhs_per_step() const = 0;
 };

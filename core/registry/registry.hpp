@@ -62,6 +62,10 @@ struct PluginEntry {
   std::map<std::string, std::string> needs_why{};
   // The plugin library this entry came from (absolute path); "" for a built-in.
   std::string origin{};
+  // Kernels: the smoothing lengths over dx (h_over_dx) the kernel is sound at, {lo, hi};
+  // the scene check refuses others. {0, 0}: any (other slots).
+  std::array<double, 2> h_over_dx{0, 0};
+  std::string h_over_dx_why{};  // what goes wrong outside the range, for the message
 
   bool supports(int dim) const;
 };

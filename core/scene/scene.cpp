@@ -100,6 +100,21 @@ std::vector<Field> scene_schema(int dim) {
                      "the run fails if more fluid particles than this leave the domain in one step (SPHysics: 100)")
           .def("100")
           .range(1, 1e15),
+      Field::map("health", "run-time checks, every step: a run that breaks one stops with its cause (exit 3)",
+                 {Field::real("max_density_deviation",
+                              "largest |rho/rho0 - 1| of a fluid particle (DualSPHysics' RhopOut: 700-1300 kg/m^3)")
+                      .def("0.3")
+                      .positive(),
+                  Field::integer("max_through_walls",
+                                 "fluid particles that may pass through the tank's walls (past the inner wall row "
+                                 "by half a row) over the run; each is removed and listed in particles_out.csv")
+                      .def("10")
+                      .range(0, 1e15),
+                  Field::real("min_dt_fraction", "the time step may not fall below this fraction of the first one")
+                      .def("1e-3")
+                      .range(0.0, 1.0)
+                      .positive()})
+          .def("{}"),
       Field::map("output", "what is written and when",
                  {Field::string("directory", "results folder (default results/NAME; sph run -o overrides)"),
                   Field::real("interval", "time between VTK frames", "s").def("0.05").positive(),
@@ -113,7 +128,13 @@ std::vector<Field> scene_schema(int dim) {
                               Field::string("field", "field name",
                                             {"velocity", "pressure", "density", "kind", "mass", "id", "acceleration",
                                              "energy", "normal"}))
-                      .def("[velocity, pressure, density, kind]")})
+                      .def("[velocity, pressure, density, kind]"),
+                  // Last: the scene check fills in its default after validation, at the end.
+                  Field::real("checkpoint_interval",
+                              "simulated time between checkpoints, which `sph run --resume` continues from "
+                              "(0: none; default: end_time / 10)",
+                              "s")
+                      .range(0.0, std::nullopt)})
           .def("{}"),
       Field::map(
           "measurements", "what series.csv measures besides the energies, the front and the mean pressures",
@@ -266,6 +287,24 @@ void check_combinations(const YAML::Node& res, const YAML::Node& raw, const std:
       issues.push_back(issue);
     }
   }
+  // The smoothing length the kernel is sound at.
+  if (const PluginEntry* k = registry.find("kernel", chosen("physics.kernel"));
+      k && k->h_over_dx[1] > 0 && res["h_over_dx"]) {
+    const double q = res["h_over_dx"].as<double>();
+    if (q < k->h_over_dx[0] || q > k->h_over_dx[1]) {
+      const bool here = raw["h_over_dx"].IsDefined() && !overridden.count("h_over_dx");
+      SceneIssue issue =
+          issue_at(label, here ? raw["h_over_dx"] : node_at(raw, "physics.kernel"), "h_over_dx",
+                   fmt::format("h_over_dx = {} is outside [{}, {}], where the kernel '{}' is sound ({}): "
+                               "set h_over_dx within it, or choose another physics.kernel",
+                               q, k->h_over_dx[0], k->h_over_dx[1], k->name, k->h_over_dx_why));
+      if (overridden.count("h_over_dx")) {
+        issue.file = "--set h_over_dx";
+        issue.line = issue.column = 0;
+      }
+      issues.push_back(issue);
+    }
+  }
   if (chosen("physics.energy") != "thermal")
     for (const auto& f : res["output"]["fields"])
       if (f.as<std::string>() == "energy")
@@ -308,6 +347,103 @@ std::shared_ptr<const Registry> registry_with_plugins(const YAML::Node& raw, con
   // The physics would only repeat the failure as unknown plugin names.
   if (!issues.empty()) throw SceneError(std::move(issues));
   return reg;
+}
+
+// Fluid blocks against dx, the tank and the domain; the tank's walls carve away the
+// fluid they overlap (FluidBlock::carved; the run removes the same points).
+template <int D>
+void check_geometry_in(Scene& s, const YAML::Node& raw, const std::string& label, std::vector<SceneIssue>& issues) {
+  const char* axis_name[3] = {"x", D == 2 ? "z" : "y", "z"};
+  const int up = D - 1;
+  const double row = row_spacing(s.dx, s.lattice);
+  auto fmt_box = [](const Box& b) {
+    return fmt::format("[{}] to [{}]", fmt::join(b.min.begin(), b.min.begin() + D, ", "),
+                       fmt::join(b.max.begin(), b.max.begin() + D, ", "));
+  };
+  const YAML::Node blocks = raw["geometry"] ? raw["geometry"]["fluid_blocks"] : YAML::Node();
+  for (std::size_t i = 0; i < s.fluid_blocks.size(); ++i) {
+    FluidBlock& fb = s.fluid_blocks[i];
+    const Box& b = fb.box;
+    const std::string path = fmt::format("geometry.fluid_blocks[{}]", i);
+    const YAML::Node at = blocks.IsSequence() && i < blocks.size() ? blocks[i] : raw["geometry"];
+    bool degenerate = false;
+    for (int d = 0; d < D; ++d) degenerate = degenerate || b.max[d] < b.min[d];
+    if (degenerate) continue;  // check_box said so
+    // Thinner than dx (and not flat): its one row would stand for dx of fluid, more mass
+    // than the block holds.
+    bool thin = false;
+    for (int d = 0; d < D && !thin; ++d)
+      if (b.max[d] > b.min[d] && b.max[d] - b.min[d] < s.dx * (1 - 1e-9)) {
+        thin = true;
+        issues.push_back(issue_at(
+            label, at, path,
+            fmt::format("the block is {} m thick along {}, less than dx = {} m: dx is too large to put one particle's "
+                        "cell in it; lower dx, widen the block, or give min = max along {} for a single row",
+                        b.max[d] - b.min[d], axis_name[d], s.dx, axis_name[d])));
+      }
+    if (thin || !s.has_tank) continue;
+    bool outside = b.max[up] < s.tank.min[up];
+    for (int d = 0; d < up; ++d)
+      outside = outside ||
+                (!s.periodic[static_cast<std::size_t>(d)] && (b.max[d] < s.tank.min[d] || b.min[d] > s.tank.max[d]));
+    if (outside) {
+      issues.push_back(issue_at(label, at, path,
+                                fmt::format("the fluid block {} lies wholly outside the tank {} (open at the top): "
+                                            "move it inside the tank",
+                                            fmt_box(b), fmt_box(s.tank))));
+      continue;
+    }
+    const VecArray<D> pts = lattice_points<D>(b, s.dx, s.lattice);
+    std::size_t carved = 0;
+    for (const Vec<D>& x : pts) carved += in_tank_solid<D>(s.tank, s.tank_layers, row, s.periodic, x) ? 1 : 0;
+    fb.carved = carved;
+    if (carved == pts.size())
+      issues.push_back(issue_at(label, at, path,
+                                fmt::format("the fluid block {} lies wholly inside the tank's walls (beyond their "
+                                            "surface, half a row inside the inner wall rows {}): move it into the tank",
+                                            fmt_box(b), fmt_box(s.tank))));
+    else if (carved > 0)
+      spdlog::warn(
+          "{}:{}: {}: the tank's walls overlap the block: {} of its {} particles lie beyond the wall "
+          "surface and are carved away",
+          label, at.IsDefined() && at.Mark().line >= 0 ? at.Mark().line + 1 : 0, path, carved, pts.size());
+  }
+  // A domain given by hand must hold the tank's walls and the fluid, or particles would
+  // be removed before they moved.
+  if (!raw["domain"].IsDefined()) return;
+  Box need = s.fluid_blocks.empty() ? Box{} : s.fluid_blocks.front().box;
+  for (const auto& fb : s.fluid_blocks)
+    for (int d = 0; d < D; ++d) {
+      need.min[d] = std::min(need.min[d], fb.box.min[d]);
+      need.max[d] = std::max(need.max[d], fb.box.max[d]);
+    }
+  if (s.has_tank) {
+    const double depth = (s.tank_layers - 1) * row;
+    for (int d = 0; d < D; ++d) {
+      need.min[d] = std::min(need.min[d], s.tank.min[d] - depth);
+      need.max[d] = std::max(need.max[d], d == up ? s.tank.max[d] : s.tank.max[d] + depth);
+    }
+  }
+  std::vector<std::string> short_axes;
+  for (int d = 0; d < D; ++d) {
+    if (s.periodic[static_cast<std::size_t>(d)]) continue;
+    const double tol = 1e-9 * s.dx;
+    if (s.domain.min[d] > need.min[d] + tol || s.domain.max[d] < need.max[d] - tol) short_axes.push_back(axis_name[d]);
+  }
+  if (!short_axes.empty())
+    issues.push_back(issue_at(
+        label, raw["domain"], "domain",
+        fmt::format("the domain {} does not hold {} {} (along {}): particles outside it would be removed at once; "
+                    "make the domain at least that large, or leave the key out for the default",
+                    fmt_box(s.domain), s.has_tank ? "the tank's walls and the fluid," : "the fluid,", fmt_box(need),
+                    fmt::join(short_axes, ", "))));
+}
+
+void check_geometry(Scene& s, const YAML::Node& raw, const std::string& label, std::vector<SceneIssue>& issues) {
+  if (s.dimension == 2)
+    check_geometry_in<2>(s, raw, label, issues);
+  else
+    check_geometry_in<3>(s, raw, label, issues);
 }
 
 Scene build_scene(const YAML::Node& raw_in, const std::string& label, const std::vector<std::string>& overrides,
@@ -360,17 +496,20 @@ Scene build_scene(const YAML::Node& raw_in, const std::string& label, const std:
     s.fluid_blocks.push_back(FluidBlock{box_of(b), vec3(b["velocity"])});
   }
   const int up = dim - 1;
-  auto check_box = [&](const Box& b, const std::string& path, const YAML::Node& at) {
+  // A fluid block may be flat (min = max along an axis: a single row of particles there).
+  auto check_box = [&](const Box& b, const std::string& path, const YAML::Node& at, bool flat_ok = false) {
     for (int d = 0; d < dim; ++d)
-      if (!(b.max[d] > b.min[d]))
-        issues.push_back(
-            issue_at(label, at, path, fmt::format("max[{}] = {} must exceed min[{}] = {}", d, b.max[d], d, b.min[d])));
+      if (!(b.max[d] > b.min[d]) && !(flat_ok && b.max[d] == b.min[d]))
+        issues.push_back(issue_at(label, at, path,
+                                  fmt::format("max[{}] = {} must {} min[{}] = {}", d, b.max[d],
+                                              flat_ok ? "be at least" : "exceed", d, b.min[d])));
   };
   if (s.has_tank) check_box(s.tank, "geometry.tank", raw["geometry"]["tank"]);
   if (s.fluid_blocks.empty())
     issues.push_back(issue_at(label, raw["geometry"], "geometry.fluid_blocks", "at least one fluid block is needed"));
   for (std::size_t i = 0; i < s.fluid_blocks.size(); ++i)
-    check_box(s.fluid_blocks[i].box, fmt::format("geometry.fluid_blocks[{}]", i), raw["geometry"]["fluid_blocks"][i]);
+    check_box(s.fluid_blocks[i].box, fmt::format("geometry.fluid_blocks[{}]", i), raw["geometry"]["fluid_blocks"][i],
+              true);
 
   // Fluid: rho0 and c0 (given, or coefficient sqrt(g H)).
   const YAML::Node fl = res["fluid"];
@@ -448,12 +587,23 @@ Scene build_scene(const YAML::Node& raw_in, const std::string& label, const std:
                                 "the fluid block lies wholly outside the domain"));
   }
 
+  check_geometry(s, raw, label, issues);
+
   s.end_time = res["end_time"].as<double>();
   s.max_steps = res["max_steps"].as<long>();
   s.max_lost_per_step = res["max_lost_per_step"].as<long>();
+  s.health.max_density_deviation = res["health"]["max_density_deviation"].as<double>();
+  s.health.max_through_walls = res["health"]["max_through_walls"].as<long>();
+  s.health.min_dt_fraction = res["health"]["min_dt_fraction"].as<double>();
   const YAML::Node out = res["output"];
   s.output_interval = out["interval"].as<double>();
   s.series_interval = out["series_interval"].as<double>();
+  if (out["checkpoint_interval"]) {
+    s.checkpoint_interval = out["checkpoint_interval"].as<double>();
+  } else {
+    s.checkpoint_interval = s.end_time / 10;
+    s.resolved["output"]["checkpoint_interval"] = fmt::format("{}", s.checkpoint_interval);
+  }
   s.write_frames = out["frames"].as<bool>();
   if (out["frame_times"])
     for (const auto& t : out["frame_times"]) s.frame_times.push_back(t.as<double>());

@@ -2,6 +2,7 @@
 // A scene: the YAML file validated against the scene schema and the plugin registry,
 // with every default filled in (`resolved`), and the numbers the core needs.
 // The schema is in scene.cpp (scene_schema), documented in docs/scenes.md.
+#include <algorithm>
 #include <array>
 #include <filesystem>
 #include <memory>
@@ -31,6 +32,7 @@ bool contains(const Box& b, const Vec<D>& x) {
 struct FluidBlock {
   Box box;
   std::array<double, 3> velocity{0, 0, 0};  // initial velocity, m/s
+  std::size_t carved = 0;                   // lattice points removed where the tank's walls overlap it
 };
 
 // What series.csv measures beyond the defaults, and when free surfaces are written
@@ -71,12 +73,18 @@ struct Scene {
   Box tank;  // inner wall rows: the wall surface of DBC walls
   int tank_layers = 2;
   std::vector<FluidBlock> fluid_blocks;
-  double end_time = 0;           // s
-  long max_steps = 0;            // 0: no limit
-  long max_lost_per_step = 100;  // more fluid particles than this leaving in one step: the run fails
+  double end_time = 0;                   // s
+  long max_steps = 0;                    // 0: no limit
+  long max_lost_per_step = 100;          // more fluid particles than this leaving in one step: the run fails
+  struct HealthLimits {                  // run-time checks (docs/reliability.md)
+    double max_density_deviation = 0.3;  // max |rho/rho0 - 1| of a fluid particle
+    long max_through_walls = 10;         // fluid particles through the tank's walls over the run
+    double min_dt_fraction = 1e-3;       // dt below this fraction of the first dt: collapsed
+  } health;
 
-  double output_interval = 0;  // s, between VTK frames
-  double series_interval = 0;  // s, between rows of series.csv
+  double output_interval = 0;      // s, between VTK frames
+  double series_interval = 0;      // s, between rows of series.csv
+  double checkpoint_interval = 0;  // s of simulated time between checkpoints; 0: none
   bool write_frames = true;
   std::vector<double> frame_times;  // s, ascending: extra frames at the first state at or after each
   std::vector<std::string> output_fields;
@@ -117,6 +125,28 @@ VecArray<D> lattice_points(const Box& box, double dx, const std::string& lattice
 // lattice, dx/2 on a bcc one.
 inline double row_spacing(double dx, const std::string& lattice) {
   return lattice == "bcc" ? 0.5 * dx : dx;
+}
+
+// Whether x lies in the solid of a tank's walls (floor and sides, `layers` rows `row`
+// apart, up to the top of the walls): beyond the wall surface, half a row inside the
+// inner rows, and within the walls' outer faces. Fluid placed there is carved away. A
+// point on the wall surface is not in the solid. No walls along `periodic` axes.
+// `inset_rows` moves the solid's inner face: 0.5 (default) is the wall surface; -0.5
+// lies half a row behind the inner wall row (a particle there has passed through it), and
+// the solid then reaches as far beyond the outer row, so a single row still has a region.
+template <int D>
+bool in_tank_solid(const Box& tank, int layers, double row, const std::array<bool, 3>& periodic, const Vec<D>& x,
+                   double inset_rows = 0.5) {
+  const double tol = 1e-9 * row, inset = inset_rows * row;
+  const double outer = (layers - 1) * row + 0.5 * row + std::max(0.0, -inset);
+  bool inside_surface = true;
+  for (int d = 0; d < D; ++d) {
+    if (periodic[static_cast<std::size_t>(d)]) continue;
+    const bool up = d == D - 1;
+    if (x[d] < tank.min[d] - outer - tol || x[d] > (up ? tank.max[d] : tank.max[d] + outer) + tol) return false;
+    inside_surface = inside_surface && x[d] >= tank.min[d] + inset - tol && (up || x[d] <= tank.max[d] - inset + tol);
+  }
+  return !inside_surface;
 }
 
 // Wall particles of an open-top tank whose inner wall rows lie on `tank` (floor and

@@ -4,6 +4,10 @@
 
 #include <omp.h>
 
+#include <signal.h>
+
+#include <csignal>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -17,6 +21,8 @@
 #include <spdlog/spdlog.h>
 
 #include "core/config/errors.hpp"
+#include "core/io/append_file.hpp"
+#include "core/io/checkpoint.hpp"
 #include "core/io/vtk_writer.hpp"
 
 namespace sph {
@@ -90,17 +96,107 @@ io::Frame make_frame(const State<D>& s, const std::vector<std::string>& fields) 
   return fr;
 }
 
-std::shared_ptr<spdlog::logger> make_logger(const std::filesystem::path& log_file) {
+std::shared_ptr<spdlog::logger> make_logger(const std::filesystem::path& log_file, bool append) {
   auto console = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
-  auto file = std::make_shared<spdlog::sinks::basic_file_sink_mt>(log_file.string(), true);
+  auto file = std::make_shared<spdlog::sinks::basic_file_sink_mt>(log_file.string(), !append);
   auto logger = std::make_shared<spdlog::logger>("sph", spdlog::sinks_init_list{console, file});
   logger->set_pattern("[%H:%M:%S] %^%l%$ %v");
   logger->flush_on(spdlog::level::info);
   return logger;
 }
 
+// SIGINT / SIGTERM: the run finishes its step, writes a checkpoint and stops (exit 5); a
+// second signal stops it at once.
+volatile std::sig_atomic_t g_stop_signal = 0;
+
+extern "C" void on_stop_signal(int sig) {
+  if (g_stop_signal) {
+    std::signal(sig, SIG_DFL);
+    std::raise(sig);
+  }
+  g_stop_signal = sig;
+}
+
+// Restores the previous handlers when the run ends.
+struct StopSignals {
+  struct sigaction old_int {
+  }, old_term{};
+  StopSignals() {
+    g_stop_signal = 0;
+    struct sigaction sa {};
+    sa.sa_handler = on_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_int);
+    sigaction(SIGTERM, &sa, &old_term);
+  }
+  ~StopSignals() {
+    sigaction(SIGINT, &old_int, nullptr);
+    sigaction(SIGTERM, &old_term, nullptr);
+  }
+};
+
+// The run loop's own state, which a checkpoint carries besides the simulation's.
+struct LoopState {
+  double next_series = 0, next_frame = 0, next_checkpoint = 0, last_frame_t = -1;
+  std::uint64_t frame_no = 0, next_frame_time = 0, next_surface = 0;
+  std::int64_t series_bytes = 0;  // length of series.csv when the checkpoint was taken
+  std::uint8_t warned_mach = 0, warned_density = 0;
+  double wall_seconds = 0;  // of the run so far, before this process
+  std::vector<std::pair<double, std::string>> pvd;
+
+  void save(io::ByteWriter& w) const {
+    w.put(next_series);
+    w.put(next_frame);
+    w.put(next_checkpoint);
+    w.put(last_frame_t);
+    w.put(frame_no);
+    w.put(next_frame_time);
+    w.put(next_surface);
+    w.put(series_bytes);
+    w.put(warned_mach);
+    w.put(warned_density);
+    w.put(wall_seconds);
+    w.put<std::uint64_t>(pvd.size());
+    for (const auto& [t, f] : pvd) {
+      w.put(t);
+      w.put_string(f);
+    }
+  }
+  void restore(io::ByteReader& r) {
+    next_series = r.get<double>();
+    next_frame = r.get<double>();
+    next_checkpoint = r.get<double>();
+    last_frame_t = r.get<double>();
+    frame_no = r.get<std::uint64_t>();
+    next_frame_time = r.get<std::uint64_t>();
+    next_surface = r.get<std::uint64_t>();
+    series_bytes = r.get<std::int64_t>();
+    warned_mach = r.get<std::uint8_t>();
+    warned_density = r.get<std::uint8_t>();
+    wall_seconds = r.get<double>();
+    const auto n = r.get<std::uint64_t>();
+    pvd.clear();
+    for (std::uint64_t k = 0; k < n; ++k) {
+      const double t = r.get<double>();
+      pvd.emplace_back(t, r.get_string());
+    }
+  }
+};
+
+namespace fs = std::filesystem;
+
+// Checkpoint files in dir/checkpoints, newest (highest step) first.
+std::vector<fs::path> checkpoint_files(const fs::path& dir) {
+  std::vector<fs::path> out;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir / "checkpoints", ec))
+    if (e.path().extension() == ".ckpt") out.push_back(e.path());
+  std::sort(out.begin(), out.end(), [](const fs::path& a, const fs::path& b) { return a.filename() > b.filename(); });
+  return out;
+}
+
 template <int D>
-int run_dimension(const Scene& scene, const std::filesystem::path& dir, bool progress) {
+int run_dimension(const Scene& scene, const fs::path& dir, const RunOptions& options) {
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
   io::RunSummary summary;
@@ -111,15 +207,52 @@ int run_dimension(const Scene& scene, const std::filesystem::path& dir, bool pro
   summary.end_time = scene.end_time;
   summary.threads = omp_get_max_threads();
 
-  Simulation<D> sim(scene);
+  auto built = std::make_unique<Simulation<D>>(scene);
+  summary.fluid_particles = built->state().fluid.size();
+  summary.wall_particles = built->state().walls.size();
+  summary.bytes_per_particle = built->state().fluid.bytes_per_particle();
+  LoopState loop;
+  loop.next_series = scene.series_interval;
+  loop.next_frame = scene.output_interval;
+  loop.next_checkpoint = scene.checkpoint_interval;
+  if (options.resume) {  // the newest checkpoint that reads back whole and fits this scene
+    std::string why_not;
+    bool restored = false;
+    for (const fs::path& file : checkpoint_files(dir)) {
+      std::string why;
+      std::optional<std::string> payload = io::read_checkpoint(file, D, why);
+      try {
+        if (payload) {
+          io::ByteReader r(*payload);
+          if (r.get_string() != summary.scene_hash)
+            throw std::runtime_error("was written for another scene (scene.resolved.yaml was changed)");
+          built->restore_state(r);
+          loop.restore(r);
+          if (!r.done()) throw std::runtime_error("has data beyond what this program reads");
+          spdlog::info("resuming from {} at t = {:.6f} s (step {})", file.string(), built->state().t,
+                       built->state().step);
+          restored = true;
+          break;
+        }
+      } catch (const std::exception& e) {
+        why = e.what();
+        built = std::make_unique<Simulation<D>>(scene);  // undo a partial restore
+      }
+      spdlog::warn("checkpoint {} {}: skipped", file.string(), why);
+      why_not += fmt::format("\n  {}: {}", file.string(), why);
+    }
+    if (!restored) {
+      spdlog::error("no checkpoint in {}/checkpoints to resume from{}", dir.string(),
+                    why_not.empty() ? " (none was written)" : why_not);
+      return kExitSceneError;
+    }
+  }
+  Simulation<D>& sim = *built;
   State<D>& s = sim.state();
-  summary.fluid_particles = s.fluid.size();
-  summary.wall_particles = s.walls.size();
-  summary.bytes_per_particle = s.fluid.bytes_per_particle();
   spdlog::info("scene {} ({}D): {} fluid + {} wall particles, dx = {} m, h = {:.5g} m, c0 = {:.4g} m/s", scene.name, D,
                s.fluid.size(), s.walls.size(), scene.dx, scene.h, scene.c0);
-  spdlog::info("first dt = {:.4g} s ({}), end time {} s, {} threads", sim.last_dt(), sim.last_dt_criterion(),
-               scene.end_time, summary.threads);
+  spdlog::info("{} dt = {:.4g} s ({}), end time {} s, {} threads", options.resume ? "current" : "first", sim.last_dt(),
+               sim.last_dt_criterion(), scene.end_time, summary.threads);
   {  // What a user checks before trusting a run: spacing, masses, domain, cost.
     auto [m_lo, m_hi] = std::minmax_element(s.fluid.m.begin(), s.fluid.m.end());
     const Box& dom = scene.domain;
@@ -131,47 +264,52 @@ int run_dimension(const Scene& scene, const std::filesystem::path& dir, bool pro
         D == 2 ? " (per m of width)" : "", fmt::join(dom.min.begin(), dom.min.begin() + D, ", "),
         fmt::join(dom.max.begin(), dom.max.begin() + D, ", "),
         particles * static_cast<double>(s.fluid.bytes_per_particle()) / (1024.0 * 1024.0),
-        scene.end_time / sim.last_dt());
+        (scene.end_time - s.t) / sim.last_dt());
   }
 
-  std::filesystem::create_directories(dir / "frames");
+  fs::create_directories(dir / "frames");
   io::PvdIndex pvd(dir / "particles.pvd");
-  std::ofstream series(dir / "series.csv");
+  io::AppendFile series;
   const MeasurementSpec& spec = scene.measurements;
-  std::string extra_columns;  // the scene's probes and forces
-  for (const Probe& p : spec.probes) extra_columns += ",p_" + p.name;
-  for (const ForceRegion& r : spec.forces)
-    extra_columns += D == 2 ? fmt::format(",F_{0}_x,F_{0}_z", r.name) : fmt::format(",F_{0}_x,F_{0}_y,F_{0}_z", r.name);
-  series << "# t: s; dt: s; energies: J (2D: per m of width); speeds: m/s; mach: max speed / c0; "
-            "front, front_joined, column_height: m; "
-            "pressures (p_*): Pa; forces (F_*): N (2D: per m of width)\n"
-            "t,dt,step,kinetic_energy,potential_energy,thermal_energy,total_energy,max_speed,front,front_joined,"
-            "column_height,mean_pressure_fluid,mean_pressure_all,max_density_deviation,mach,particles_out,dt_criterion"
-         << extra_columns << "\n";
-  int frame_no = 0;
-  double last_frame_t = -1;
-  bool warned_mach = false, warned_density = false;
+  if (options.resume) {
+    series.open(dir / "series.csv", loop.series_bytes);
+    pvd.reset(loop.pvd);
+  } else {
+    series.open(dir / "series.csv");
+    std::string extra_columns;  // the scene's probes and forces
+    for (const Probe& p : spec.probes) extra_columns += ",p_" + p.name;
+    for (const ForceRegion& r : spec.forces)
+      extra_columns +=
+          D == 2 ? fmt::format(",F_{0}_x,F_{0}_z", r.name) : fmt::format(",F_{0}_x,F_{0}_y,F_{0}_z", r.name);
+    series.append(
+        "# t: s; dt: s; energies: J (2D: per m of width); speeds: m/s; mach: max speed / c0; "
+        "front, front_joined, column_height: m; "
+        "pressures (p_*): Pa; forces (F_*): N (2D: per m of width)\n"
+        "t,dt,step,kinetic_energy,potential_energy,thermal_energy,total_energy,max_speed,front,front_joined,"
+        "column_height,mean_pressure_fluid,mean_pressure_all,max_density_deviation,mach,particles_out,dt_criterion" +
+        extra_columns + "\n");
+  }
   // healthy false: the state that failed, whose positions may be NaN: no neighbour search
   // for the probes and forces, which are written as NaN.
   auto write_series = [&](bool healthy = true) {
     PhaseTimer timer(sim.times().output);
     const Measurements m = sim.measure();
-    series << fmt::format(
+    std::string row = fmt::format(
         "{:.9g},{:.6g},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.4g},{:.4g},{},{}",
         s.t, sim.last_dt(), s.step, m.kinetic, m.potential, m.thermal, m.kinetic + m.potential + m.thermal, m.max_speed,
         m.front, m.front_joined, m.column_height, m.mean_p_fluid, m.mean_p_all, m.max_density_deviation,
         m.max_speed / scene.c0, s.lost.size(), sim.last_dt_criterion());
     // Weak compressibility holds while the flow stays below Mach 0.1 (density varies about
     // Mach^2, 1%): said once each, the first time a limit is passed.
-    if (!warned_mach && m.max_speed > 0.1 * scene.c0) {
-      warned_mach = true;
+    if (!loop.warned_mach && m.max_speed > 0.1 * scene.c0) {
+      loop.warned_mach = 1;
       spdlog::warn(
           "Mach number {:.3f} (max speed {:.3g} m/s, c0 {:.3g} m/s) passes 0.1 at t = {:.4f} s: raise "
           "fluid.c0 (or c0_coefficient) to at least 10 times the largest speed",
           m.max_speed / scene.c0, m.max_speed, scene.c0, s.t);
     }
-    if (!warned_density && m.max_density_deviation > 0.03) {
-      warned_density = true;
+    if (!loop.warned_density && m.max_density_deviation > 0.03) {
+      loop.warned_density = 1;
       spdlog::warn(
           "density varies by {:.1f}% (max |rho/rho0 - 1|) at t = {:.4f} s, beyond 3% (hydrostatic "
           "compression alone gives about 1% at c0 = 10 sqrt(g H)): raise fluid.c0 or lower time_step.cfl",
@@ -179,46 +317,66 @@ int run_dimension(const Scene& scene, const std::filesystem::path& dir, bool pro
     }
     if (healthy) {
       const auto samples = sim.sample();
-      for (double p : samples.probe_p) series << fmt::format(",{:.6g}", p);
+      for (double p : samples.probe_p) row += fmt::format(",{:.6g}", p);
       for (const auto& F : samples.force)
-        for (int d = 0; d < D; ++d) series << fmt::format(",{:.6g}", F[static_cast<std::size_t>(d)]);
+        for (int d = 0; d < D; ++d) row += fmt::format(",{:.6g}", F[static_cast<std::size_t>(d)]);
     } else {
-      for (std::size_t k = 0; k < spec.probes.size() + D * spec.forces.size(); ++k) series << ",nan";
+      for (std::size_t k = 0; k < spec.probes.size() + D * spec.forces.size(); ++k) row += ",nan";
     }
-    series << "\n";
+    series.append(row + "\n");
+    if (series.buffered() > (1u << 16)) series.flush();
   };
   // Free-surface particles at the scene's surface_times: the first state at or after each.
-  std::size_t next_surface = 0;
   auto write_surfaces = [&] {
-    while (next_surface < spec.surface_times.size() && s.t >= spec.surface_times[next_surface] - 1e-12) {
+    while (loop.next_surface < spec.surface_times.size() && s.t >= spec.surface_times[loop.next_surface] - 1e-12) {
       PhaseTimer timer(sim.times().output);
-      std::filesystem::create_directories(dir / "surface");
+      const double asked = spec.surface_times[loop.next_surface];
+      fs::create_directories(dir / "surface");
       std::string csv = fmt::format("# free-surface fluid particles at t = {:.9g} s (asked for {} s); m\n{}\n", s.t,
-                                    spec.surface_times[next_surface], D == 2 ? "x,z" : "x,y,z");
+                                    asked, D == 2 ? "x,z" : "x,y,z");
       for (const Vec<D>& x : sim.free_surface())
         csv += D == 2 ? fmt::format("{:.6g},{:.6g}\n", x[0], x[1])
                       : fmt::format("{:.6g},{:.6g},{:.6g}\n", x[0], x[1], x[2]);
-      io::write_text_atomic(dir / "surface" / fmt::format("surface_{:.4f}.csv", spec.surface_times[next_surface]), csv);
-      ++next_surface;
+      io::write_text_atomic(dir / "surface" / fmt::format("surface_{:.4f}.csv", asked), csv);
+      ++loop.next_surface;
     }
   };
   auto write_frame = [&] {
     if (!scene.write_frames) return;
     PhaseTimer timer(sim.times().output);
-    const std::string name = fmt::format("frames/frame_{:05d}.vtu", frame_no++);
+    const std::string name = fmt::format("frames/frame_{:05d}.vtu", loop.frame_no++);
     io::write_vtu(dir / name, make_frame(s, scene.output_fields));
     pvd.add(s.t, name);
-    last_frame_t = s.t;
+    loop.last_frame_t = s.t;
+    series.flush();  // the series as far as the frames go
   };
-  auto finish = [&](const std::string& status, int code, const std::string& message) {
+  // The last two checkpoints are kept: the newer may be the one a kill interrupted.
+  auto write_checkpoint = [&] {
+    PhaseTimer timer(sim.times().output);
+    series.flush();
+    loop.series_bytes = series.size();
+    loop.pvd = pvd.entries();
+    loop.wall_seconds += std::chrono::duration<double>(clock::now() - t0).count();
+    io::ByteWriter w;
+    w.put_string(summary.scene_hash);
+    sim.save_state(w);
+    loop.save(w);
+    loop.wall_seconds -= std::chrono::duration<double>(clock::now() - t0).count();
+    fs::create_directories(dir / "checkpoints");
+    io::write_checkpoint(dir / "checkpoints" / fmt::format("step_{:012d}.ckpt", s.step), D, w.bytes());
+    const auto files = checkpoint_files(dir);
+    for (std::size_t k = 2; k < files.size(); ++k) fs::remove(files[k]);
+  };
+  auto finish = [&](const std::string& status, int code, const std::string& message, const std::string& cause = "") {
     series.flush();
     summary.status = status;
     summary.exit_code = code;
     summary.message = message;
+    summary.failure_cause = cause;
     summary.t = s.t;
     summary.steps = s.step;
     summary.particles_out = s.lost.size();
-    summary.wall_seconds = std::chrono::duration<double>(clock::now() - t0).count();
+    summary.wall_seconds = loop.wall_seconds + std::chrono::duration<double>(clock::now() - t0).count();
     summary.particle_steps_per_second = summary.wall_seconds > 0
                                             ? static_cast<double>(summary.fluid_particles + summary.wall_particles) *
                                                   static_cast<double>(s.step) / summary.wall_seconds
@@ -233,6 +391,10 @@ int run_dimension(const Scene& scene, const std::filesystem::path& dir, bool pro
       summary.notes.push_back(
           {"kernel_correction",
            fmt::format("{} particle evaluations with L = I (too few neighbours)", s.correction_fallbacks)});
+    if (s.through_walls > 0)
+      summary.notes.push_back({"through_walls", fmt::format("{} fluid particles passed through the tank's walls "
+                                                            "and were removed (particles_out.csv)",
+                                                            s.through_walls)});
     if (s.fluid.size()) {
       const double listed = static_cast<double>(s.fluid_fluid.offset.back() + s.fluid_walls.offset.back());
       summary.notes.push_back(
@@ -242,12 +404,14 @@ int run_dimension(const Scene& scene, const std::filesystem::path& dir, bool pro
                        s.fluid_fluid.bytes() + s.fluid_walls.bytes() + s.wall_fluid.bytes())});
     }
     if (!s.lost_time.empty()) {
-      std::string csv = "# particles removed after leaving the domain; SI units\nid,t,x,y_or_z,z,vx,vy_or_vz,vz\n";
+      std::string csv =
+          "# particles removed after leaving the domain or passing through a wall; SI units\n"
+          "id,t,x,y_or_z,z,vx,vy_or_vz,vz,cause\n";
       for (std::size_t i = 0; i < s.lost.size(); ++i) {
         csv += fmt::format("{},{:.9g}", s.lost.id[i], s.lost_time[i]);
         for (int d = 0; d < 3; ++d) csv += d < D ? fmt::format(",{:.9g}", s.lost.r[i][d]) : ",";
         for (int d = 0; d < 3; ++d) csv += d < D ? fmt::format(",{:.9g}", s.lost.v[i][d]) : ",";
-        csv += "\n";
+        csv += s.lost_cause[i] == 2 ? ",through_wall\n" : ",left_domain\n";
       }
       io::write_text_atomic(dir / "particles_out.csv", csv);
     }
@@ -255,46 +419,88 @@ int run_dimension(const Scene& scene, const std::filesystem::path& dir, bool pro
     return code;
   };
 
-  write_series();
-  write_frame();
-  write_surfaces();
-  double next_series = scene.series_interval, next_frame = scene.output_interval;
-  std::size_t next_frame_time = 0;  // into scene.frame_times; those at t = 0 are the first frame
-  passed(scene.frame_times, next_frame_time, s.t);
+  if (!options.resume) {
+    write_series();
+    write_frame();
+    write_surfaces();
+    passed(scene.frame_times, loop.next_frame_time, s.t);  // those at t = 0 are the first frame
+  }
+  // A checkpoint falls due at its simulated time and is taken at the next neighbour-list
+  // rebuild (Simulation::at_list_rebuild), forced after kCheckpointWait steps without one:
+  // both rules depend on the simulation only, so a resumed run repeats them.
+  constexpr long kCheckpointWait = 200;
+  bool checkpoint_due = false;
+  long waited = 0;
   auto last_progress = clock::now();
   const auto run_start = clock::now();
+  const long steps_before = s.step;
+  const double t_before = s.t;
+  StopSignals signals;
   try {
     while (s.t < scene.end_time - 1e-12 && (scene.max_steps == 0 || s.step < scene.max_steps)) {
+      if (checkpoint_due || g_stop_signal) {
+        if (sim.at_list_rebuild(g_stop_signal || waited >= kCheckpointWait)) {
+          write_checkpoint();
+          checkpoint_due = false;
+          waited = 0;
+          if (g_stop_signal) {
+            const char* name = g_stop_signal == SIGINT ? "SIGINT" : "SIGTERM";
+            spdlog::warn(
+                "{}: stopped at t = {:.6f} s (step {}) after writing a checkpoint; go on with: sph run "
+                "--resume {}",
+                name, s.t, s.step, dir.string());
+            finish("interrupted", kExitInterrupted, fmt::format("stopped by {}; resume with sph run --resume", name));
+            return kExitInterrupted;
+          }
+        } else {
+          ++waited;
+        }
+      }
       sim.advance();
-      if (s.t >= next_series - 1e-12) {
+      if (s.t >= loop.next_series - 1e-12) {
         write_series();
-        while (next_series <= s.t + 1e-12) next_series += scene.series_interval;
+        while (loop.next_series <= s.t + 1e-12) loop.next_series += scene.series_interval;
       }
       write_surfaces();
-      const bool at_frame_time = passed(scene.frame_times, next_frame_time, s.t);
-      if (s.t >= next_frame - 1e-12 || at_frame_time) {
+      const bool at_frame_time = passed(scene.frame_times, loop.next_frame_time, s.t);
+      if (s.t >= loop.next_frame - 1e-12 || at_frame_time) {
         write_frame();
-        while (next_frame <= s.t + 1e-12) next_frame += scene.output_interval;
+        while (loop.next_frame <= s.t + 1e-12) loop.next_frame += scene.output_interval;
       }
+      if (scene.checkpoint_interval > 0 && s.t >= loop.next_checkpoint - 1e-12) {
+        checkpoint_due = true;
+        while (loop.next_checkpoint <= s.t + 1e-12) loop.next_checkpoint += scene.checkpoint_interval;
+      }
+      // Every 2 s of wall time: series.csv written out (never more than that behind) and
+      // the progress line.
       const auto now = clock::now();
-      if (progress && now - last_progress > std::chrono::seconds(2)) {
-        last_progress = now;
+      if (now - last_progress <= std::chrono::seconds(2)) continue;
+      last_progress = now;
+      series.flush();
+      if (options.progress) {
         const double el = std::chrono::duration<double>(now - run_start).count();
-        const double rate = s.t / el;
+        const double rate = (s.t - t_before) / el;
         spdlog::info("t = {:.4f} / {} s, step {}, {:.0f} steps/s, dt = {:.3g} s ({}), ETA {:.0f} s", s.t,
-                     scene.end_time, s.step, static_cast<double>(s.step) / el, sim.last_dt(), sim.last_dt_criterion(),
-                     rate > 0 ? (scene.end_time - s.t) / rate : 0.0);
+                     scene.end_time, s.step, static_cast<double>(s.step - steps_before) / el, sim.last_dt(),
+                     sim.last_dt_criterion(), rate > 0 ? (scene.end_time - s.t) / rate : 0.0);
       }
     }
   } catch (const RuntimeFailure& e) {
-    spdlog::error("run failed: {}", e.what());
+    spdlog::error("run failed ({}): {}", e.cause(), e.what());
     write_series(false);
-    write_frame();  // the state it failed in, for diagnosis
-    finish("failed", kExitRuntimeFailure, e.what());
+    // The state it failed in, for diagnosis, beside the frames (which stay the good ones);
+    // the last checkpoint stays too.
+    if (scene.write_frames) {
+      PhaseTimer timer(sim.times().output);
+      io::write_vtu(dir / "failed_state.vtu", make_frame(s, scene.output_fields));
+      spdlog::info("the failed state is in {}; the last good frame is {}", (dir / "failed_state.vtu").string(),
+                   loop.frame_no ? fmt::format("frames/frame_{:05d}.vtu", loop.frame_no - 1) : "none");
+    }
+    finish("failed", kExitRuntimeFailure, e.what(), e.cause());
     return kExitRuntimeFailure;
   }
   write_series();
-  if (last_frame_t != s.t) write_frame();
+  if (loop.last_frame_t != s.t) write_frame();
   finish("completed", kExitOk, "");
   spdlog::info("done: {} steps to t = {:.4f} s in {:.2f} s ({:.3g} particle-steps/s), {} particles out", s.step, s.t,
                summary.wall_seconds, summary.particle_steps_per_second, s.lost.size());
@@ -304,19 +510,18 @@ int run_dimension(const Scene& scene, const std::filesystem::path& dir, bool pro
 }  // namespace
 
 int run_scene(const Scene& scene, const RunOptions& options) {
-  const std::filesystem::path dir =
-      options.output_dir.empty() ? std::filesystem::path(scene.output_directory) : options.output_dir;
+  const fs::path dir = options.output_dir.empty() ? fs::path(scene.output_directory) : options.output_dir;
   std::error_code ec;
   // Results of an earlier run in the same folder are kept, not overwritten or mixed
   // with this run's frames: that folder is renamed with the time it was moved aside.
-  if (std::filesystem::exists(dir / "summary.json", ec)) {
+  if (!options.resume && fs::exists(dir / "summary.json", ec)) {
     const auto now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-    std::filesystem::path aside;
+    fs::path aside;
     for (int k = 0;; ++k) {
       aside = dir.string() + fmt::format(".{:%Y%m%d-%H%M%S}{}", fmt::localtime(now), k ? fmt::format("-{}", k) : "");
-      if (!std::filesystem::exists(aside)) break;
+      if (!fs::exists(aside)) break;
     }
-    std::filesystem::rename(dir, aside, ec);
+    fs::rename(dir, aside, ec);
     if (ec) {
       spdlog::error("{} holds an earlier run and cannot be moved aside to {}: {}", dir.string(), aside.string(),
                     ec.message());
@@ -324,9 +529,9 @@ int run_scene(const Scene& scene, const RunOptions& options) {
     }
     spdlog::info("{} held an earlier run: moved to {}", dir.string(), aside.string());
   }
-  std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir)) {
-    spdlog::error("cannot create the output folder {}: {}", dir.string(), ec.message());
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) {
+    spdlog::error("cannot create the output folder {}: {}", dir.string(), ec ? ec.message() : "not a folder");
     return kExitIoError;
   }
   {
@@ -336,13 +541,24 @@ int run_scene(const Scene& scene, const RunOptions& options) {
       return kExitIoError;
     }
   }
-  std::filesystem::remove(dir / ".write_test");
-  auto logger = make_logger(dir / "run.log");
+  fs::remove(dir / ".write_test");
+  auto logger = make_logger(dir / "run.log", options.resume);
   auto previous = spdlog::default_logger();
   spdlog::set_default_logger(logger);
-  io::write_text_atomic(dir / "scene.resolved.yaml", scene.resolved_text());
-  int code = scene.dimension == 2 ? run_dimension<2>(scene, dir, options.progress)
-                                  : run_dimension<3>(scene, dir, options.progress);
+  int code = kExitIoError;
+  try {
+    if (!options.resume) io::write_text_atomic(dir / "scene.resolved.yaml", scene.resolved_text());
+    code = scene.dimension == 2 ? run_dimension<2>(scene, dir, options) : run_dimension<3>(scene, dir, options);
+  } catch (const OutputError& e) {  // disk full, folder removed, ...
+    spdlog::error("{}", e.what());
+    code = kExitIoError;
+  } catch (const fs::filesystem_error& e) {
+    spdlog::error("{}", e.what());
+    code = kExitIoError;
+  } catch (...) {
+    spdlog::set_default_logger(previous);
+    throw;
+  }
   spdlog::set_default_logger(previous);
   return code;
 }

@@ -21,6 +21,11 @@
 
 namespace sph {
 
+namespace io {
+class ByteWriter;
+class ByteReader;
+}  // namespace io
+
 // The plugins of one run, built once from the scene.
 template <int D>
 struct Model {
@@ -80,6 +85,20 @@ class Simulation final : private Stepper<D> {
   // derive(), halo dropped). Sorted by cell, as above.
   void apply_shifting();
 
+  // Checkpoints (docs/reliability.md). A checkpoint is taken only where the neighbour
+  // lists were just rebuilt: a restored run rebuilds them first, and from the same
+  // (already cell-sorted) particles gets the same lists, so it goes on to the same bits.
+  // at_list_rebuild rebuilds them where the next step would (or always, with force: a
+  // rebuild the uninterrupted run makes too, the checkpoint times being simulated times)
+  // and says whether they are fresh now.
+  bool at_list_rebuild(bool force);
+  // Everything the coming steps read: both particle sets (every field, extra ones by
+  // name), the removed particles, the clock, dt and its criterion.
+  void save_state(io::ByteWriter& out) const;
+  // The state save_state wrote, into a Simulation built from the same scene; throws
+  // std::runtime_error if it does not fit it.
+  void restore_state(io::ByteReader& in);
+
   Measurements measure() const;
   // The smallest distance between two particles (fluid-fluid or fluid-wall) in the current
   // neighbour lists, m; infinity with no pair. The run prints it before step 0.
@@ -116,13 +135,14 @@ class Simulation final : private Stepper<D> {
   bool lists_still_hold(double step_skin) const;
   void drop_halo();  // end of step: halo copies dropped, positions wrapped into the period
   void remove_lost_particles();
-  void check_health() const;
+  void check_health() const;     // NaN or Inf, density bound (scene health)
+  void check_time_step() const;  // dt collapse
 
   Scene scene_;
   Model<D> model_;
   State<D> s_;
   double support_ = 0;
-  double dt_ = 0;
+  double dt_ = 0, first_dt_ = 0;  // s
   // Neighbour lists kept over several steps (sort_neighbours): the positions of both sets
   // when they were built; empty while the lists are rebuilt every step (periodic axes,
   // shifting) or after particles were removed.
@@ -134,6 +154,9 @@ class Simulation final : private Stepper<D> {
 struct RunOptions {
   std::filesystem::path output_dir;  // empty: the scene's output.directory
   bool progress = true;              // progress line on the terminal
+  // Go on from the newest valid checkpoint in output_dir (sph run --resume DIR), whose
+  // scene.resolved.yaml is `scene`; the results so far are kept and continued.
+  bool resume = false;
 };
 
 // Runs a scene with all output (frames, series, summary, log). Returns the exit code.

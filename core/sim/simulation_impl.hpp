@@ -18,6 +18,7 @@
 #include <spdlog/spdlog.h>
 
 #include "core/config/errors.hpp"
+#include "core/io/checkpoint.hpp"
 #include "core/io/vtk_writer.hpp"
 #include "core/measure/free_surface.hpp"
 #include "core/measure/front.hpp"
@@ -89,6 +90,10 @@ Simulation<D>::Simulation(const Scene& scene) : scene_(scene) {
   for (const auto& block : scene.fluid_blocks) {
     VecArray<D> pts = lattice_points<D>(block.box, scene.dx, scene.lattice);
     if (s_.periodic.any()) std::erase_if(pts, [&](const Vec<D>& x) { return !in_period(x); });
+    if (block.carved > 0)  // the scene check counted these and said so
+      std::erase_if(pts, [&](const Vec<D>& x) {
+        return in_tank_solid<D>(scene.tank, scene.tank_layers, row_spacing(scene.dx, scene.lattice), scene.periodic, x);
+      });
     const std::size_t first = s_.fluid.size();
     s_.fluid.resize(first + pts.size());
     for (std::size_t k = 0; k < pts.size(); ++k) {
@@ -152,7 +157,7 @@ Simulation<D>::Simulation(const Scene& scene) : scene_(scene) {
   rhs(s_);  // forces at t = 0 for the first time step
   drop_halo();
   const TimeStepChoice first = model_.time_step->next(s_);
-  dt_ = first.dt;
+  dt_ = first_dt_ = first.dt;
   dt_criterion_ = first.criterion;
 }
 
@@ -301,17 +306,31 @@ template <int D>
 void Simulation<D>::remove_lost_particles() {
   ParticleSet<D>& f = s_.fluid;
   const Box& dom = scene_.domain;
-  std::vector<std::uint32_t> keep, lost;
-  auto inside = [&](const Vec<D>& x) { return contains<D>(dom, x); };  // NaN is outside
+  const bool walls = scene_.has_tank;
+  const double row = row_spacing(scene_.dx, scene_.lattice);
+  // 0: stays; 1: left the domain; 2: passed through a tank wall (past its inner row by
+  // half a row: a wall model that holds the fluid off never lets one get there).
+  auto where = [&](const Vec<D>& x) -> std::uint8_t {
+    if (!contains<D>(dom, x)) return 1;  // NaN is outside
+    if (walls && in_tank_solid<D>(scene_.tank, scene_.tank_layers, row, scene_.periodic, x, -0.5)) return 2;
+    return 0;
+  };
   long n_out = 0;
   const auto n = static_cast<long>(f.size());
 #pragma omp parallel for schedule(static) reduction(+ : n_out)
-  for (long i = 0; i < n; ++i) n_out += inside(f.r[i]) ? 0 : 1;
+  for (long i = 0; i < n; ++i) n_out += where(f.r[i]) ? 1 : 0;
   if (n_out == 0) return;
+  std::vector<std::uint32_t> keep, lost;
+  std::vector<std::uint8_t> cause;
   keep.reserve(f.size() - static_cast<std::size_t>(n_out));
-  for (std::size_t i = 0; i < f.size(); ++i) (inside(f.r[i]) ? keep : lost).push_back(static_cast<std::uint32_t>(i));
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    const std::uint8_t w = where(f.r[i]);
+    (w ? lost : keep).push_back(static_cast<std::uint32_t>(i));
+    if (w) cause.push_back(w);
+  }
   const std::size_t first = s_.lost.size();
   s_.lost.resize(first + lost.size());
+  long left = 0, through = 0;
   for (std::size_t k = 0; k < lost.size(); ++k) {
     const std::uint32_t i = lost[k];
     s_.lost.r[first + k] = f.r[i];
@@ -321,36 +340,224 @@ void Simulation<D>::remove_lost_particles() {
     s_.lost.m[first + k] = f.m[i];
     s_.lost.id[first + k] = f.id[i];
     s_.lost_time.push_back(s_.t);
-    spdlog::warn("particle {} left the domain at t = {:.4f} s at ({}) and was removed", f.id[i], s_.t,
+    s_.lost_cause.push_back(cause[k]);
+    (cause[k] == 1 ? left : through) += 1;
+    spdlog::warn("particle {} {} at t = {:.4f} s at ({}) and was removed", f.id[i],
+                 cause[k] == 1 ? "left the domain" : "passed through a tank wall", s_.t,
                  fmt::join(f.r[i].data(), f.r[i].data() + D, ", "));
   }
   f.gather(keep);
-  if (static_cast<long>(lost.size()) > scene_.max_lost_per_step || f.size() == 0)
+  s_.through_walls += through;
+  auto at = [&](std::size_t k) {
+    return fmt::format("{}", fmt::join(s_.lost.r[k].data(), s_.lost.r[k].data() + D, ", "));
+  };
+  if (s_.through_walls > scene_.health.max_through_walls) {
+    std::size_t k = s_.lost.size() - 1;
+    while (s_.lost_cause[k] != 2) --k;  // this step removed one
     throw RuntimeFailure(
-        fmt::format("{} fluid particles left the domain in one step at t = {:.6f} s (step {}), {} "
-                    "remain (max_lost_per_step = {}): the flow has blown up; a smaller time step "
+        "through_walls",
+        fmt::format("{} fluid particles have passed through the tank's walls by t = {:.6f} s (step {}; "
+                    "health.max_through_walls = {}), the last, particle {}, at ({}): the wall model does not hold "
+                    "the fluid at this speed: more wall layers (geometry.tank.layers), a smaller time step "
+                    "(time_step.cfl), a larger c0, or another boundary model",
+                    s_.through_walls, s_.t, s_.step, scene_.health.max_through_walls, s_.lost.id[k], at(k)));
+  }
+  if (left > scene_.max_lost_per_step) {
+    std::size_t k = first;
+    while (s_.lost_cause[k] != 1) ++k;
+    throw RuntimeFailure(
+        "out_of_domain",
+        fmt::format("{} fluid particles left the domain in one step at t = {:.6f} s (step {}; max_lost_per_step = "
+                    "{}), the first, particle {}, at ({}): the flow has blown up; a smaller time step "
                     "(time_step.cfl) or a larger c0 usually cures it",
-                    lost.size(), s_.t, s_.step, f.size(), scene_.max_lost_per_step));
+                    left, s_.t, s_.step, scene_.max_lost_per_step, s_.lost.id[k], at(k)));
+  }
+  if (f.size() == 0) {
+    const std::size_t k = s_.lost.size() - 1;
+    throw RuntimeFailure(s_.lost_cause[k] == 1 ? "out_of_domain" : "through_walls",
+                         fmt::format("no fluid particle is left at t = {:.6f} s (step {}): the last, particle {}, "
+                                     "{} at ({})",
+                                     s_.t, s_.step, s_.lost.id[k],
+                                     s_.lost_cause[k] == 1 ? "left the domain" : "passed through a wall", at(k)));
+  }
 }
 
 template <int D>
 void Simulation<D>::check_health() const {
   const ParticleSet<D>& f = s_.fluid;
-  // A parallel scan for the first broken particle (the lowest index: the same on any
-  // thread count), then the message from outside the parallel region.
+  // One parallel pass for the first broken particle of each kind (the lowest index: the
+  // same on any thread count), then the message from outside the parallel region.
   const auto n = static_cast<long>(f.size());
-  long first_bad = n;
-#pragma omp parallel for schedule(static) reduction(min : first_bad)
-  for (long i = 0; i < n; ++i)
-    if (!std::isfinite(f.rho[i]) || !f.v[i].allFinite()) first_bad = std::min(first_bad, i);
-  if (first_bad < n) {
-    const auto i = static_cast<std::size_t>(first_bad);
-    throw RuntimeFailure(fmt::format("NaN or Inf in particle {} at ({}) at t = {:.6f} s (step {})", f.id[i],
-                                     fmt::join(f.r[i].data(), f.r[i].data() + D, ", "), s_.t, s_.step));
+  const double bound = scene_.health.max_density_deviation, inv_rho0 = 1.0 / s_.rho0;
+  long first_nan = n, first_dense = n;
+#pragma omp parallel for schedule(static) reduction(min : first_nan, first_dense)
+  for (long i = 0; i < n; ++i) {
+    if (!std::isfinite(f.rho[i]) || !f.v[i].allFinite() || !f.r[i].allFinite())
+      first_nan = std::min(first_nan, i);
+    else if (std::abs(f.rho[i] * inv_rho0 - 1.0) > bound)
+      first_dense = std::min(first_dense, i);
   }
-  if (!(dt_ > 1e-12))
+  auto where = [&](long i) {
+    const auto k = static_cast<std::size_t>(i);
+    return fmt::format("particle {} at ({}) at t = {:.6f} s (step {})", f.id[k],
+                       fmt::join(f.r[k].data(), f.r[k].data() + D, ", "), s_.t, s_.step);
+  };
+  if (first_nan < n)
+    throw RuntimeFailure("nan", fmt::format("NaN or Inf in {}: the step before it blew up; a smaller time step "
+                                            "(time_step.cfl) or more viscosity usually cures it",
+                                            where(first_nan)));
+  if (first_dense < n) {
+    const double rho = f.rho[static_cast<std::size_t>(first_dense)];
     throw RuntimeFailure(
-        fmt::format("time step collapsed to {:.3g} s at t = {:.6f} s ({} criterion)", dt_, s_.t, dt_criterion_));
+        "density_bound",
+        fmt::format("density {:.6g} kg/m^3 (|rho/rho0 - 1| = {:.3g} > health.max_density_deviation = {}) in {}: "
+                    "the fluid is far from incompressible; raise c0 (fluid.c0_coefficient), add a density "
+                    "filter or diffusion, or lower time_step.cfl",
+                    rho, std::abs(rho * inv_rho0 - 1.0), bound, where(first_dense)));
+  }
+}
+
+template <int D>
+void Simulation<D>::check_time_step() const {
+  if (!(dt_ > 1e-12) || !(dt_ >= scene_.health.min_dt_fraction * first_dt_))
+    throw RuntimeFailure("dt_collapse",
+                         fmt::format("time step collapsed to {:.3g} s ({} criterion; the first was {:.3g} s, "
+                                     "health.min_dt_fraction = {}) at t = {:.6f} s (step {}): forces or speeds "
+                                     "have run away; look at the last frame for the particles that did it",
+                                     dt_, dt_criterion_, first_dt_, scene_.health.min_dt_fraction, s_.t, s_.step));
+}
+
+// ---- checkpoints --------------------------------------------------------------------
+
+namespace detail {
+
+template <int D>
+void put_vecs(io::ByteWriter& w, const VecArray<D>& a) {
+  std::vector<double> flat(a.size() * D);
+  for (std::size_t i = 0; i < a.size(); ++i)
+    for (int d = 0; d < D; ++d) flat[D * i + static_cast<std::size_t>(d)] = a[i][d];
+  w.put_vector(flat);
+}
+
+template <int D>
+VecArray<D> get_vecs(io::ByteReader& r) {
+  const std::vector<double> flat = r.get_vector<double>();
+  if (flat.size() % D) throw std::runtime_error("checkpoint: a vector array of the wrong length");
+  VecArray<D> a(flat.size() / D);
+  for (std::size_t i = 0; i < a.size(); ++i)
+    for (int d = 0; d < D; ++d) a[i][d] = flat[D * i + static_cast<std::size_t>(d)];
+  return a;
+}
+
+template <int D>
+void put_set(io::ByteWriter& w, const ParticleSet<D>& p) {
+  put_vecs<D>(w, p.r);
+  put_vecs<D>(w, p.v);
+  w.put_vector(p.rho);
+  w.put_vector(p.p);
+  w.put_vector(p.c);
+  w.put_vector(p.p_rho2);
+  w.put_vector(p.m);
+  w.put_vector(p.id);
+  put_vecs<D>(w, p.dvdt);
+  put_vecs<D>(w, p.drdt);
+  w.put_vector(p.drhodt);
+  w.put<std::uint64_t>(p.extra.size());
+  for (std::size_t k = 0; k < p.extra.size(); ++k) {
+    w.put_string(p.extra_names[k]);
+    w.put_vector(p.extra[k]);
+  }
+}
+
+// Into `p`, whose extra fields (made by the constructor) must come first, in order.
+template <int D>
+void get_set(io::ByteReader& r, ParticleSet<D>& p, const char* what) {
+  ParticleSet<D> q;
+  q.r = get_vecs<D>(r);
+  q.v = get_vecs<D>(r);
+  q.rho = r.get_vector<double>();
+  q.p = r.get_vector<double>();
+  q.c = r.get_vector<double>();
+  q.p_rho2 = r.get_vector<double>();
+  q.m = r.get_vector<double>();
+  q.id = r.get_vector<std::uint32_t>();
+  q.dvdt = get_vecs<D>(r);
+  q.drdt = get_vecs<D>(r);
+  q.drhodt = r.get_vector<double>();
+  const auto n_extra = r.get<std::uint64_t>();
+  for (std::uint64_t k = 0; k < n_extra; ++k) {
+    q.extra_names.push_back(r.get_string());
+    q.extra.push_back(r.get_vector<double>());
+  }
+  const std::size_t n = q.r.size();
+  bool sizes = q.v.size() == n && q.rho.size() == n && q.p.size() == n && q.c.size() == n && q.p_rho2.size() == n &&
+               q.m.size() == n && q.id.size() == n && q.dvdt.size() == n && q.drdt.size() == n && q.drhodt.size() == n;
+  for (const auto& e : q.extra) sizes = sizes && e.size() == n;
+  if (!sizes) throw std::runtime_error(fmt::format("checkpoint: the {} arrays differ in length", what));
+  for (std::size_t k = 0; k < p.extra_names.size(); ++k)
+    if (k >= q.extra_names.size() || q.extra_names[k] != p.extra_names[k])
+      throw std::runtime_error(
+          fmt::format("checkpoint: the {} have no field '{}' (another physics?)", what, p.extra_names[k]));
+  p = std::move(q);
+}
+
+}  // namespace detail
+
+template <int D>
+bool Simulation<D>::at_list_rebuild(bool force) {
+  const long before = times_.list_builds;
+  if (force) {
+    fluid_r_built_.clear();
+    wall_r_built_.clear();
+  }
+  sort_neighbours();
+  drop_halo();
+  return times_.list_builds != before;
+}
+
+template <int D>
+void Simulation<D>::save_state(io::ByteWriter& w) const {
+  w.put(s_.t);
+  w.put(s_.step);
+  w.put(dt_);
+  w.put(first_dt_);
+  w.put_string(dt_criterion_);
+  w.put(s_.max_accel);
+  w.put(s_.max_mu);
+  w.put(s_.max_nu);
+  w.put(s_.correction_fallbacks);
+  w.put(s_.through_walls);
+  detail::put_set<D>(w, s_.fluid);
+  detail::put_set<D>(w, s_.walls);
+  detail::put_set<D>(w, s_.lost);
+  w.put_vector(s_.lost_time);
+  w.put_vector(s_.lost_cause);
+}
+
+template <int D>
+void Simulation<D>::restore_state(io::ByteReader& r) {
+  s_.t = r.get<double>();
+  s_.step = r.get<long>();
+  dt_ = r.get<double>();
+  first_dt_ = r.get<double>();
+  dt_criterion_ = r.get_string();
+  s_.max_accel = r.get<double>();
+  s_.max_mu = r.get<double>();
+  s_.max_nu = r.get<double>();
+  s_.correction_fallbacks = r.get<long>();
+  s_.through_walls = r.get<long>();
+  const std::size_t walls = s_.walls.size();
+  detail::get_set<D>(r, s_.fluid, "fluid particles");
+  detail::get_set<D>(r, s_.walls, "wall particles");
+  if (s_.walls.size() != walls)
+    throw std::runtime_error(fmt::format("checkpoint: {} wall particles, the scene makes {}", s_.walls.size(), walls));
+  detail::get_set<D>(r, s_.lost, "removed particles");
+  s_.lost_time = r.get_vector<double>();
+  s_.lost_cause = r.get_vector<std::uint8_t>();
+  if (s_.lost_time.size() != s_.lost.size() || s_.lost_cause.size() != s_.lost.size())
+    throw std::runtime_error("checkpoint: the removed particles' times or causes are missing");
+  fluid_r_built_.clear();  // the next step rebuilds the lists, as at_list_rebuild did
+  wall_r_built_.clear();
 }
 
 // ---- the time loop ------------------------------------------------------------------
@@ -388,11 +595,12 @@ void Simulation<D>::advance() {
   }
   PhaseTimer timer(times_.step_control);
   drop_halo();
+  check_health();
   remove_lost_particles();
   const TimeStepChoice next = model_.time_step->next(s_);
   dt_ = next.dt;
   dt_criterion_ = next.criterion;
-  check_health();
+  check_time_step();
 }
 
 template <int D>

@@ -95,6 +95,8 @@ struct State {
   // with the time they left, and reported.
   ParticleSet<D> lost;
   std::vector<double> lost_time;
+  std::vector<std::uint8_t> lost_cause;  // 1: left the domain, 2: passed through a tank wall
+  long through_walls = 0;                // fluid particles removed for passing through a wall
 };
 
 // Copies a per-fluid-particle quantity (a scratch array indexed like s.fluid) of the own

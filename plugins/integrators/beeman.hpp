@@ -29,8 +29,10 @@ class Beeman final : public Integrator<D> {
   void step(State<D>& s, double dt, Stepper<D>& stepper) override {
     ParticleSet<D>& f = s.fluid;
     ParticleSet<D>& w = s.walls;
-    const bool first = !ready_;
-    if (first) setup(s);
+    // The first step of the run (s.step, not this object's history: a resumed run has
+    // F^{n-1} in its checkpoint) starts with F^{n-1} = F^n.
+    const bool first = s.step == 0;
+    if (!ready_) setup(s);
     start_.save(s, true);
     stepper.rhs(s);
     // This step's rates F^n (the sets are not re-sorted within a step).

@@ -24,8 +24,9 @@ class Verlet final : public Integrator<D> {
     ParticleSet<D>& f = s.fluid;
     ParticleSet<D>& w = s.walls;
     if (!ready_) setup(s);
-    const bool euler = steps_ % euler_every_ == 0;
-    ++steps_;
+    // From the state's step count, not a counter of its own: a run resumed from a
+    // checkpoint takes its Euler steps where the uninterrupted run did.
+    const bool euler = s.step % euler_every_ == 0;
     stepper.rhs(s);
     const auto n = static_cast<long>(f.size());
     const auto nw = static_cast<long>(w.size());
@@ -72,7 +73,6 @@ class Verlet final : public Integrator<D> {
   }
 
   long euler_every_;
-  long steps_ = 0;
   bool ready_ = false;
   std::size_t v_prev_[D] = {}, rho_prev_ = 0, wall_rho_prev_ = 0;
   std::vector<std::size_t> evolved_prev_;
