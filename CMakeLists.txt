@@ -14,6 +14,20 @@ include(GNUInstallDirs)
 
 option(SPH_NATIVE "Compile for the build machine's CPU (-march=native)" ON)
 option(SPH_BUILD_TESTS "Build the test suite" ON)
+# Checking the code itself (scripts/check_code.sh, docs/reliability.md):
+option(SPH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SPH_FUZZ "Build only the scene-loader fuzz target (libFuzzer: needs clang)" OFF)
+
+if(SPH_FUZZ)
+  # The scene loader alone, instrumented: no simulation, no command, no tests.
+  find_package(yaml-cpp REQUIRED)
+  find_package(spdlog REQUIRED)
+  find_package(fmt REQUIRED)
+  find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+  find_package(OpenMP REQUIRED)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
@@ -23,6 +37,11 @@ find_package(CLI11 REQUIRED)
 find_package(OpenMP REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+if(SPH_SANITIZE)
+  # Any report is an error: UBSan does not go on after one, ASan never does.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 # sqrt without the errno branch (results unchanged: no negative arguments, NaN still propagates).
 add_compile_options(-fno-math-errno)
 if(SPH_NATIVE)

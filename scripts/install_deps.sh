@@ -2,8 +2,10 @@
 # Installs, with apt-get, whatever of the build's Debian 12 packages is missing.
 # Safe to run again: installed packages are left alone.
 set -euo pipefail
+# clang, libomp-dev and libclang-rt-dev: the scene-loader fuzz target (libFuzzer) of
+# scripts/check_code.sh.
 packages=(g++ cmake make git libeigen3-dev libyaml-cpp-dev libspdlog-dev libfmt-dev libcli11-dev doctest-dev
-          python3-numpy python3-matplotlib)
+          python3-numpy python3-matplotlib clang libomp-dev libclang-rt-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -2,6 +2,7 @@
 #   ctest -L unit          fast checks of the registry, scene validation, neighbour search, kernel
 #   ctest -L physics       short simulations checked against analytic results
 #   ctest -L validation    the thesis' cases against published data (long)
+#   ctest -L reliability   health checks, exit codes, kill and resume, the fuzzer's finds
 find_package(doctest REQUIRED)
 
 # One doctest main shared by every test executable.
@@ -16,6 +17,12 @@ function(sph_test NAME LABEL)
   target_compile_definitions(${NAME} PRIVATE SPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_test(NAME ${NAME} COMMAND ${NAME} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(${NAME} PROPERTIES LABELS ${LABEL} TIMEOUT 1800)
+  # One build target per label (`cmake --build build --target tests_unit`): the
+  # sanitizer build of scripts/check_code.sh builds only the unit tests, in parallel.
+  if(NOT TARGET tests_${LABEL})
+    add_custom_target(tests_${LABEL})
+  endif()
+  add_dependencies(tests_${LABEL} ${NAME})
 endfunction()
 
 sph_test(test_registry unit)
@@ -45,6 +52,7 @@ sph_test(test_shifting physics)
 sph_test(test_measurements physics)
 sph_test(test_validation_front validation)
 sph_test(test_health reliability)
+sph_test(test_fuzz_regressions reliability)
 
 # The out-of-tree plugin example, built against an installed copy of the framework and
 # run (tests/test_out_of_tree_plugin.sh). Needs the whole build (sph, libsph.so) installed.

@@ -28,7 +28,11 @@ printf 'schema_version: 1\nname: bad\ndx: [0.1\n' >"$work/malformed.yaml"
 expect 2 "malformed.yaml:4" -- "$sph" run "$work/malformed.yaml" -o "$work/out_malformed"
 sed 's/^h_over_dx:/h_over_dxx:/' "$box" >"$work/typo.yaml"
 expect 2 "did you mean 'h_over_dx'" -- "$sph" run "$work/typo.yaml" -o "$work/out_typo"
-expect 2 "dambreak_box.yaml:" -- "$sph" run "$box" -o "$work/out_dx" --set dx=-0.03
+sed 's/^dx: .*/dx: -0.03/' "$box" >"$work/negative_dx.yaml"
+line=$(grep -n '^dx:' "$box" | cut -d: -f1)
+expect 2 "negative_dx.yaml:$line:5: dx: value -0.03 is out of range; allowed: (0, inf) m" -- \
+  "$sph" run "$work/negative_dx.yaml" -o "$work/out_dx"
+expect 2 "--set dx: dx: value -0.03 is out of range" -- "$sph" run "$box" -o "$work/out_dx" --set dx=-0.03
 expect 2 "h_over_dx" -- "$sph" run "$box" -o "$work/out_h" --set physics.kernel=cubic_spline h_over_dx=2
 expect 2 "wholly outside the tank" -- "$sph" run "$box" -o "$work/out_block" \
   --set "geometry.fluid_blocks=[{min: [5.0, 0.1], max: [6.0, 1.0]}]"
@@ -57,6 +61,7 @@ expect 3 "density_bound" -- "$sph" run "$still" -o "$work/blowup" -q --set "time
 grep -q '"failure_cause": "density_bound"' "$work/blowup/summary.json" || fail "summary.json lacks the cause"
 [ -f "$work/blowup/failed_state.vtu" ] && [ -f "$work/blowup/frames/frame_00000.vtu" ] || fail "frames lost"
 
-echo "== 0: a run that completes"
+echo "== 0: a run that completes; there is then nothing to resume (2)"
 expect 0 "Results in" -- "$sph" run "$still" -o "$work/ok" -q --set end_time=0.01
+expect 2 "nothing to resume" -- "$sph" run --resume "$work/ok" -q
 echo PASS

@@ -1041,6 +1041,15 @@ TEST_CASE("fluid blocks the tank or dx cannot hold are refused; the walls carve 
     CHECK(sim.state().fluid.size() == all - rows);
     for (const Vec<2>& x : sim.state().fluid.r) CHECK(x[0] >= 0.03 - 1e-12);
   }
+  SUBCASE("a dx so small that the particles would not fit in memory") {
+    const std::string text = with_line("dx: 0.03", "dx: 0.00003");  // about 1.1e9 particles
+    const auto issues = issues_of(text);
+    REQUIRE(issues.size() == 1);
+    CHECK(issues[0].path == "dx");
+    CHECK(issues[0].line == line_of(text, "dx: 0.00003"));
+    CHECK(contains(issues[0].message, "GiB"));
+    CHECK(contains(issues[0].message, "raise dx"));
+  }
   SUBCASE("a domain that cuts the tank's walls") {
     const std::string text = kScene + "domain:\n  min: [0.0, 0.0]\n  max: [1.2, 2.0]\n";
     const auto issues = issues_of(text);

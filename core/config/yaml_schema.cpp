@@ -278,6 +278,10 @@ struct Walker {
     for (const auto& k : keys) known.push_back(k.key);
     if (n.IsMap()) {
       for (const auto& kv : n) {
+        if (!kv.first.IsScalar()) {  // `[a, b]: x` or `{a: b}: x` (fuzz: regressions/tank_key_is_a_sequence.yaml)
+          issue(kv.first, here, path, "a key must be a plain word, not a list or a mapping");
+          continue;
+        }
         const std::string k = kv.first.as<std::string>();
         if (k == skip_key) continue;
         if (std::find(known.begin(), known.end(), k) == known.end()) {

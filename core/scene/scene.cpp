@@ -1,8 +1,11 @@
 #include "core/scene/scene.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -361,6 +364,55 @@ void check_geometry_in(Scene& s, const YAML::Node& raw, const std::string& label
                        fmt::join(b.max.begin(), b.max.begin() + D, ", "));
   };
   const YAML::Node blocks = raw["geometry"] ? raw["geometry"]["fluid_blocks"] : YAML::Node();
+  // Before any lattice is made: the particle count and memory the scene asks for, from
+  // the boxes alone (a dx typed 1000 times too small is refused, not run out of memory).
+  {
+    const double per_cell = s.lattice == "bcc" ? 2.0 : 1.0;
+    double particles = 0;
+    for (const auto& fb : s.fluid_blocks) {
+      double n = per_cell;
+      for (int d = 0; d < D; ++d) n *= std::floor(std::max(0.0, fb.box.max[d] - fb.box.min[d]) / s.dx + 1e-9) + 1;
+      particles += n;
+    }
+    if (s.has_tank) {
+      double outer = per_cell, inner = per_cell;
+      for (int d = 0; d < D; ++d) {
+        const double cells = std::max(0.0, s.tank.max[d] - s.tank.min[d]) / s.dx;
+        outer *= cells + 2.0 * s.tank_layers + 1;
+        inner *= cells;
+      }
+      particles += outer - inner;
+    }
+    // Bytes per particle: the particle arrays and the integrator's step copies, and the
+    // neighbour lists (4 bytes per neighbour within 2h plus a 10% skin).
+    const double q = s.h / s.dx * 2.2;
+    const double neighbours = D == 2 ? M_PI * q * q : 4.0 / 3.0 * M_PI * q * q * q;
+    const double per_particle = (D == 2 ? 124.0 : 156.0) + 16.0 * D + 4.0 * neighbours;
+    const double bytes = particles * per_particle;
+    double limit = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
+    std::string limit_name = "this machine's memory";
+    if (const char* cap = std::getenv("SPH_MEMORY_LIMIT_MB")) {
+      limit = std::atof(cap) * 1024.0 * 1024.0;
+      limit_name = "SPH_MEMORY_LIMIT_MB";
+    }
+    const YAML::Node at_dx = raw["dx"].IsDefined() ? raw["dx"] : raw;
+    if (!(particles < 4.0e9)) {
+      issues.push_back(issue_at(label, at_dx, "dx",
+                                fmt::format("dx = {} m makes about {:.3g} particles, more than the 4e9 particle ids "
+                                            "hold: raise dx",
+                                            s.dx, particles)));
+      return;
+    }
+    if (!(bytes < limit)) {
+      issues.push_back(issue_at(
+          label, at_dx, "dx",
+          fmt::format("dx = {} m makes about {:.3g} particles, which need about {:.3g} GiB, more than {} ({:.3g} "
+                      "GiB): raise dx (the memory goes as dx^-{})",
+                      s.dx, particles, bytes / (1024.0 * 1024.0 * 1024.0), limit_name,
+                      limit / (1024.0 * 1024.0 * 1024.0), D)));
+      return;
+    }
+  }
   for (std::size_t i = 0; i < s.fluid_blocks.size(); ++i) {
     FluidBlock& fb = s.fluid_blocks[i];
     const Box& b = fb.box;

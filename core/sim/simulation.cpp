@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <limits>
 
 #include <fmt/chrono.h>
@@ -528,6 +529,14 @@ int run_scene(const Scene& scene, const RunOptions& options) {
       return kExitIoError;
     }
     spdlog::info("{} held an earlier run: moved to {}", dir.string(), aside.string());
+  }
+  if (options.resume) {  // a completed run has nothing to go on with
+    std::ifstream in(dir / "summary.json");
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (text.find("\"status\": \"completed\"") != std::string::npos) {
+      spdlog::error("the run in {} completed (summary.json): there is nothing to resume", dir.string());
+      return kExitSceneError;
+    }
   }
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir)) {
