@@ -34,6 +34,9 @@ class Run:
 BOX_TIMES = [0.49, 1.59, 3.09]
 _box = ["end_time=3.1", "output.interval=1.0", "output.frame_times=[0.49,1.59,3.09]",
         "measurements.surface_times=[0.49,1.59,3.09]"]
+# SPHysics' walls: density integrated every 15th step; the particles they let through are
+# removed (health.max_through_walls lifted, see the runs below).
+_w15 = ["physics.boundary.density_every=15", "health.max_through_walls=1000"]
 KO_L = 0.146  # m, Koshizuka & Oka's column width
 KO_RESOLUTIONS = [25, 50, 100]  # L / dx; 50 is the scene's
 
@@ -59,14 +62,17 @@ RUNS = [
         about="thesis case 1: Shepard every 30 steps, alpha = 0.3"),
     Run("box_mls_a0", "configs/dambreak_box.yaml", _box + ["physics.viscosity.alpha=0"],
         about="thesis case 1: MLS, alpha = 0 (no viscosity)"),
-    # As SPHysics: wall density integrated every 15th step only.
-    Run("box_mls_w15", "configs/dambreak_box.yaml", _box + ["physics.boundary.density_every=15"],
+    # As SPHysics: wall density integrated every 15th step only. Its walls then let some
+    # fluid particles through (up to 20 at once in the Shepard run): the health check's
+    # limit is lifted so that they run as SPHysics does; each leaked particle is removed
+    # and listed in particles_out.csv.
+    Run("box_mls_w15", "configs/dambreak_box.yaml", _box + _w15,
         about="thesis case 1: MLS, alpha = 0.3, wall density every 15 steps (SPHysics)"),
     Run("box_shepard_w15", "configs/dambreak_box.yaml",
-        _box + ["physics.density_filter.type=shepard", "physics.boundary.density_every=15"],
+        _box + ["physics.density_filter.type=shepard"] + _w15,
         about="thesis case 1: Shepard, alpha = 0.3, wall density every 15 steps (SPHysics)"),
     Run("box_mls_a0_w15", "configs/dambreak_box.yaml",
-        _box + ["physics.viscosity.alpha=0", "physics.boundary.density_every=15"],
+        _box + ["physics.viscosity.alpha=0"] + _w15,
         about="thesis case 1: MLS, alpha = 0, wall density every 15 steps (SPHysics)"),
 ]
 

@@ -102,7 +102,7 @@ void build_neighbour_list(const CellGrid<D>& grid, const VecArray<D>& query, std
       const double* xi = query[static_cast<std::size_t>(i)].data();
       std::uint32_t count = 0;
       for (const auto& rg : grid.ranges(query[static_cast<std::size_t>(i)], cells))
-        count += count_within<D, kMapped>(xi, set.data()->data(), map, rg.begin, rg.end, r2max);
+        count += count_within<D, kMapped>(xi, flat_data<D>(set), map, rg.begin, rg.end, r2max);
       out.offset[static_cast<std::size_t>(i) + 1] = count;
     }
 #pragma omp single

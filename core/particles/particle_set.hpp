@@ -21,6 +21,13 @@ using VecArray = std::vector<Vec<D>>;
 template <int D>
 using Mat = Eigen::Matrix<double, D, D>;
 
+// A vector array as D consecutive doubles per element, for loops that index it flat;
+// nullptr when empty (a.data()->data() would reach through a null pointer).
+template <int D>
+const double* flat_data(const VecArray<D>& a) {
+  return a.empty() ? nullptr : a.front().data();
+}
+
 template <int D>
 struct ParticleSet {
   // State (SI units).

@@ -95,8 +95,8 @@ struct PairSource {
   const double *r, *v, *rho, *p_rho2, *c, *m;
   const double* tau;  // tau / rho^2, kSymComponents<D> per particle (laminar_sps, fluid), else nullptr
   explicit PairSource(const ParticleSet<D>& set, const SymTensor<D>* tau_b = nullptr)
-      : r(set.r.data()->data()),
-        v(set.v.data()->data()),
+      : r(flat_data<D>(set.r)),
+        v(flat_data<D>(set.v)),
         rho(set.rho.data()),
         p_rho2(set.p_rho2.data()),
         c(set.c.data()),
@@ -371,7 +371,7 @@ void compute_rhs(State<D>& s, const Kernel<D>& kernel, const Viscosity& viscosit
           s.correction_fallbacks += correction_matrices<D>(s, k, false, diff.min_rcond, s.delta_l);
           renormalised_density_gradient<D>(s, k, s.delta_l, s.density_gradient);
           fill_fluid_halo(s.density_gradient, s);
-          if (!s.density_gradient.empty()) diff.gradient = s.density_gradient.data()->data();
+          if (!s.density_gradient.empty()) diff.gradient = flat_data<D>(s.density_gradient);
         }
         using Mode = KernelCorrection::Mode;
         if (correction.mode == Mode::none) {
