@@ -10,9 +10,9 @@
 # CFL 0.2. SPHysics integrates the wall density only every 15th step
 # (physics.boundary.density_every = 15): that reproduces its mean pressures (table 6.1)
 # within 5%, where walls integrated every step compress under the flow and give 70% more
-# at 1.59 s; but then fluid particles slip past the inner wall rows (up to 20 at once:
-# raise health.max_through_walls, whose default 10 stops the run). This scene keeps the
-# walls tight (every step); docs/validation.md runs both.
+# at 1.59 s; but then fluid particles slip past the inner wall rows (up to 20 at once,
+# which health.max_through_walls' default 10 stops: -1 keeps them, as SPHysics). This
+# scene keeps the walls tight (every step); docs/validation.md runs both.
 # Variants the validation runs (apps/validate/cases.py), to t = 3.1 s: --set end_time=3.1
 # with physics.density_filter.type=shepard (Shepard instead of MLS), physics.viscosity.alpha=0
 # (no viscosity), physics.boundary.density_every=15 (walls as SPHysics). Time origin: the column is released at t = 0 (no gate).

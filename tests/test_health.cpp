@@ -103,6 +103,11 @@ TEST_CASE("a particle driven through the floor: cause through_walls; at 5 m/s th
   MESSAGE(message);
   CHECK(contains(message, "passed through the tank's walls"));
   CHECK(outcome(load_scene_text(thrown(5.0), "thrown.yaml", {"health.max_through_walls=0"})) == "completed");
+  // -1: no wall check (SPHysics): the particle goes on through, until it leaves the domain.
+  CHECK(outcome(load_scene_text(thrown(200.0), "thrown.yaml",
+                                {"health.max_through_walls=-1", "health.max_density_deviation=1e9"}),
+                message) == "out_of_domain");
+  CHECK(contains(message, "no fluid particle is left"));
 }
 
 TEST_CASE("a time step that collapses: cause dt_collapse; the default bound lets the dam break run") {

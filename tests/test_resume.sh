@@ -56,6 +56,7 @@ echo "== a damaged newest checkpoint: the older one is used"
 ckpts=("$work"/killed/checkpoints/*.ckpt)
 [ "${#ckpts[@]}" = 2 ] || fail "not the last two checkpoints kept: ${#ckpts[@]}"
 cp -r "$work/killed" "$work/damaged"
+rm "$work/damaged/summary.json"  # as if killed again just before the end (a completed run has nothing to resume)
 newest=$(ls "$work"/damaged/checkpoints/*.ckpt | sort | tail -1)
 printf 'X' | dd of="$newest" bs=1 seek=100 conv=notrunc status=none
 "$sph" run --resume "$work/damaged" -q >"$work/damaged.log" 2>&1 || { cat "$work/damaged.log"; fail "no fallback"; }

@@ -34,9 +34,12 @@ class Run:
 BOX_TIMES = [0.49, 1.59, 3.09]
 _box = ["end_time=3.1", "output.interval=1.0", "output.frame_times=[0.49,1.59,3.09]",
         "measurements.surface_times=[0.49,1.59,3.09]"]
-# SPHysics' walls: density integrated every 15th step; the particles they let through are
-# removed (health.max_through_walls lifted, see the runs below).
-_w15 = ["physics.boundary.density_every=15", "health.max_through_walls=1000"]
+# SPHysics' walls: density integrated every 15th step. They let fluid particles through
+# (up to 20 at once in the Shepard run), which the health check would remove and, past
+# 10, stop the run for: off here (-1), so that the leaked particles stay, as in SPHysics.
+# Alone outside the walls such a particle loses its density (0.70 rho0 at t = 0.67 s
+# in the alpha = 0 run), so the density bound is lifted too.
+_w15 = ["physics.boundary.density_every=15", "health.max_through_walls=-1", "health.max_density_deviation=0.9"]
 KO_L = 0.146  # m, Koshizuka & Oka's column width
 KO_RESOLUTIONS = [25, 50, 100]  # L / dx; 50 is the scene's
 
@@ -60,12 +63,12 @@ RUNS = [
     Run("box_mls", "configs/dambreak_box.yaml", _box, about="thesis case 1: MLS every 30 steps, alpha = 0.3"),
     Run("box_shepard", "configs/dambreak_box.yaml", _box + ["physics.density_filter.type=shepard"],
         about="thesis case 1: Shepard every 30 steps, alpha = 0.3"),
-    Run("box_mls_a0", "configs/dambreak_box.yaml", _box + ["physics.viscosity.alpha=0"],
+    # Without viscosity a particle by the left wall falls to 0.69 rho0 at t = 2.25 s, past
+    # the default density bound (0.3), which stops the run: lifted to reach the thesis' 3.09 s.
+    Run("box_mls_a0", "configs/dambreak_box.yaml",
+        _box + ["physics.viscosity.alpha=0", "health.max_density_deviation=0.5"],
         about="thesis case 1: MLS, alpha = 0 (no viscosity)"),
-    # As SPHysics: wall density integrated every 15th step only. Its walls then let some
-    # fluid particles through (up to 20 at once in the Shepard run): the health check's
-    # limit is lifted so that they run as SPHysics does; each leaked particle is removed
-    # and listed in particles_out.csv.
+    # As SPHysics: wall density integrated every 15th step only (_w15).
     Run("box_mls_w15", "configs/dambreak_box.yaml", _box + _w15,
         about="thesis case 1: MLS, alpha = 0.3, wall density every 15 steps (SPHysics)"),
     Run("box_shepard_w15", "configs/dambreak_box.yaml",

@@ -110,9 +110,10 @@ std::vector<Field> scene_schema(int dim) {
                       .positive(),
                   Field::integer("max_through_walls",
                                  "fluid particles that may pass through the tank's walls (past the inner wall row "
-                                 "by half a row) over the run; each is removed and listed in particles_out.csv")
+                                 "by half a row) over the run; each is removed and listed in particles_out.csv. "
+                                 "-1: no check, they stay (as SPHysics)")
                       .def("10")
-                      .range(0, 1e15),
+                      .range(-1, 1e15),
                   Field::real("min_dt_fraction", "the time step may not fall below this fraction of the first one")
                       .def("1e-3")
                       .range(0.0, 1.0)

@@ -78,7 +78,7 @@ struct Scene {
   long max_lost_per_step = 100;          // more fluid particles than this leaving in one step: the run fails
   struct HealthLimits {                  // run-time checks (docs/reliability.md)
     double max_density_deviation = 0.3;  // max |rho/rho0 - 1| of a fluid particle
-    long max_through_walls = 10;         // fluid particles through the tank's walls over the run
+    long max_through_walls = 10;         // fluid particles through the tank's walls over the run; -1: no check
     double min_dt_fraction = 1e-3;       // dt below this fraction of the first dt: collapsed
   } health;
 

@@ -230,6 +230,9 @@ int run_dimension(const Scene& scene, const fs::path& dir, const RunOptions& opt
           built->restore_state(r);
           loop.restore(r);
           if (!r.done()) throw std::runtime_error("has data beyond what this program reads");
+          // The lists the checkpoint was taken after, rebuilt from the same particles (the
+          // uninterrupted run's at_list_rebuild), before anything reads them.
+          built->at_list_rebuild(false);
           spdlog::info("resuming from {} at t = {:.6f} s (step {})", file.string(), built->state().t,
                        built->state().step);
           restored = true;

@@ -306,7 +306,7 @@ template <int D>
 void Simulation<D>::remove_lost_particles() {
   ParticleSet<D>& f = s_.fluid;
   const Box& dom = scene_.domain;
-  const bool walls = scene_.has_tank;
+  const bool walls = scene_.has_tank && scene_.health.max_through_walls >= 0;  // -1: no wall check
   const double row = row_spacing(scene_.dx, scene_.lattice);
   // 0: stays; 1: left the domain; 2: passed through a tank wall (past its inner row by
   // half a row: a wall model that holds the fluid off never lets one get there).
@@ -351,7 +351,7 @@ void Simulation<D>::remove_lost_particles() {
   auto at = [&](std::size_t k) {
     return fmt::format("{}", fmt::join(s_.lost.r[k].data(), s_.lost.r[k].data() + D, ", "));
   };
-  if (s_.through_walls > scene_.health.max_through_walls) {
+  if (walls && s_.through_walls > scene_.health.max_through_walls) {
     std::size_t k = s_.lost.size() - 1;
     while (s_.lost_cause[k] != 2) --k;  // this step removed one
     throw RuntimeFailure(
