@@ -79,6 +79,8 @@ TEST_CASE("a run that blows up stops with exit code 3 and says why") {
   // The failed state beside the good frames, which the index alone lists.
   CHECK(fs::exists(dir / "failed_state.vtu"));
   CHECK(fs::exists(dir / "frames" / "frame_00000.vtu"));
+  // A checkpoint, though it failed at step 5: the first is due at the start.
+  CHECK(!fs::is_empty(dir / "checkpoints"));
   CHECK(slurp(dir / "particles.pvd").find("failed") == std::string::npos);
   fs::remove_all(dir);
 }

@@ -432,8 +432,9 @@ int run_dimension(const Scene& scene, const fs::path& dir, const RunOptions& opt
   // A checkpoint falls due at its simulated time and is taken at the next neighbour-list
   // rebuild (Simulation::at_list_rebuild), forced after kCheckpointWait steps without one:
   // both rules depend on the simulation only, so a resumed run repeats them.
+  // The first is taken at the start, so that a run which fails early keeps one too.
   constexpr long kCheckpointWait = 200;
-  bool checkpoint_due = false;
+  bool checkpoint_due = scene.checkpoint_interval > 0 && !options.resume;
   long waited = 0;
   auto last_progress = clock::now();
   const auto run_start = clock::now();
@@ -443,7 +444,8 @@ int run_dimension(const Scene& scene, const fs::path& dir, const RunOptions& opt
   try {
     while (s.t < scene.end_time - 1e-12 && (scene.max_steps == 0 || s.step < scene.max_steps)) {
       if (checkpoint_due || g_stop_signal) {
-        if (sim.at_list_rebuild(g_stop_signal || waited >= kCheckpointWait)) {
+        // At step 0 the lists are the constructor's, just built: rebuilt again at once.
+        if (sim.at_list_rebuild(g_stop_signal || waited >= kCheckpointWait || s.step == 0)) {
           write_checkpoint();
           checkpoint_due = false;
           waited = 0;
