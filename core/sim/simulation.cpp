@@ -358,14 +358,15 @@ int run_dimension(const Scene& scene, const fs::path& dir, const RunOptions& opt
   auto write_checkpoint = [&] {
     PhaseTimer timer(sim.times().output);
     series.flush();
-    loop.series_bytes = series.size();
-    loop.pvd = pvd.entries();
-    loop.wall_seconds += std::chrono::duration<double>(clock::now() - t0).count();
+    // The loop's state as a resumed run starts it: the files' extent and the wall time so far.
+    LoopState saved = loop;
+    saved.series_bytes = series.size();
+    saved.pvd = pvd.entries();
+    saved.wall_seconds += std::chrono::duration<double>(clock::now() - t0).count();
     io::ByteWriter w;
     w.put_string(summary.scene_hash);
     sim.save_state(w);
-    loop.save(w);
-    loop.wall_seconds -= std::chrono::duration<double>(clock::now() - t0).count();
+    saved.save(w);
     fs::create_directories(dir / "checkpoints");
     io::write_checkpoint(dir / "checkpoints" / fmt::format("step_{:012d}.ckpt", s.step), D, w.bytes());
     const auto files = checkpoint_files(dir);
