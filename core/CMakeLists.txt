@@ -16,6 +16,8 @@ add_library(sph_core SHARED
   sim/simulation.cpp
   sim/simulation_2d.cpp
   sim/simulation_3d.cpp
+  sweep/sweep_file.cpp
+  sweep/run_metrics.cpp
 )
 add_library(sph::sph ALIAS sph_core)
 # Calls inside the library bind locally (as in a static build): no PLT detour for

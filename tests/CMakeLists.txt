@@ -2,7 +2,8 @@
 #   ctest -L unit          fast checks of the registry, scene validation, neighbour search, kernel
 #   ctest -L physics       short simulations checked against analytic results
 #   ctest -L validation    the thesis' cases against published data (long)
-#   ctest -L reliability   health checks, exit codes, kill and resume, the fuzzer's finds
+#   ctest -L reliability   health checks, exit codes, kill and resume, the fuzzer's finds, sweeps
+#   ctest -L matrix        the correction matrix: configs/sweeps/ci_matrix.yaml through `sph sweep --check`
 find_package(doctest REQUIRED)
 
 # One doctest main shared by every test executable.
@@ -38,7 +39,6 @@ sph_test(test_run_output smoke)
 sph_test(test_kernels_all unit)
 sph_test(test_density_corrections unit)
 sph_test(test_pair_terms unit)
-sph_test(test_option_matrix matrix)
 sph_test(test_periodic physics)
 sph_test(test_tensile_lattice physics)
 sph_test(test_golden unit)
@@ -53,6 +53,7 @@ sph_test(test_measurements physics)
 sph_test(test_validation_front validation)
 sph_test(test_health reliability)
 sph_test(test_fuzz_regressions reliability)
+sph_test(test_sweep_file unit)
 
 # The out-of-tree plugin example, built against an installed copy of the framework and
 # run (tests/test_out_of_tree_plugin.sh). Needs the whole build (sph, libsph.so) installed.
@@ -72,3 +73,28 @@ add_test(NAME test_exit_codes
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_exit_codes.sh $<TARGET_FILE:sph> ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/exit_codes)
 set_tests_properties(test_exit_codes PROPERTIES LABELS reliability TIMEOUT 300)
+
+# sph_sweep_test(NAME SWEEP LABEL): `sph sweep configs/sweeps/SWEEP.yaml -j 2 --check` as a
+# test, into a fresh folder each time (a rebuilt `sph` must not reuse an earlier build's
+# finished runs).
+function(sph_sweep_test NAME SWEEP LABEL)
+  set(dir ${CMAKE_CURRENT_BINARY_DIR}/${SWEEP})
+  add_test(NAME ${NAME} COMMAND sh -c "rm -rf '${dir}' && exec '$<TARGET_FILE:sph>' sweep \
+'${PROJECT_SOURCE_DIR}/configs/sweeps/${SWEEP}.yaml' -j 2 --check --no-charts -o '${dir}'")
+  set_tests_properties(${NAME} PROPERTIES LABELS ${LABEL} TIMEOUT 1800)
+endfunction()
+
+# The correction matrix (configs/sweeps/ci_matrix.yaml): every plugin of every slot, and
+# every density filter or diffusion term x viscosity, on the coarse box, as one sweep; it
+# fails if a run does not complete with no particle out, or its front error rises above the
+# committed one (configs/sweeps/ci_matrix.expected.csv).
+sph_sweep_test(test_ci_matrix ci_matrix matrix)
+# Each failure cause triggered by a short run and reported with that cause, and the same
+# run with the cure completing (configs/sweeps/causes.yaml).
+sph_sweep_test(test_causes causes reliability)
+
+# `sph sweep`: a small sweep run, interrupted (SIGINT, SIGKILL) and resumed without redoing
+# finished runs; --check's exit code; a bad sweep file's message (tests/test_sweep.sh).
+add_test(NAME test_sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_sweep.sh $<TARGET_FILE:sph> ${PROJECT_SOURCE_DIR}
+                                 ${CMAKE_CURRENT_BINARY_DIR}/sweep)
+set_tests_properties(test_sweep PROPERTIES LABELS reliability TIMEOUT 900)

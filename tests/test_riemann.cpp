@@ -177,7 +177,7 @@ TEST_CASE("a still tank stays still with either Riemann scheme") {
 }
 
 TEST_CASE("Riemann schemes run the coarse box dam break: no NaN, front within 15% of the default's") {
-  // The option matrix's coarse case (tests/test_option_matrix.cpp): dx = 0.04 m, to t = 0.4 s.
+  // The option matrix's coarse case (configs/sweeps/ci_matrix.yaml): dx = 0.04 m, to t = 0.4 s.
   const std::vector<std::string> coarse = {"dx=0.04",
                                            "geometry.tank.min=[0.02, 0.02]",
                                            "geometry.tank.max=[3.98, 4.0]",

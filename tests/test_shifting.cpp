@@ -315,7 +315,7 @@ TEST_CASE("shifting keeps the still tank still") {
 }
 
 TEST_CASE("shifting improves particle order in the coarse dam break") {
-  // The option matrix' coarse box dam break (tests/test_option_matrix.cpp).
+  // The option matrix' coarse box dam break (configs/sweeps/ci_matrix.yaml).
   const std::vector<std::string> coarse = {"dx=0.04", "geometry.tank.min=[0.02, 0.02]", "geometry.tank.max=[3.98, 4.0]",
                                            "geometry.fluid_blocks[0].min=[0.04, 0.04]", "output.frames=false"};
   const double t_end = 0.6;

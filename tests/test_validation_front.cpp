@@ -1,6 +1,6 @@
 // A coarse version of a validation case in the test suite: Koshizuka & Oka's collapse
 // (configs/koshizuka_oka.yaml) at L/dx = 25 (1,250 fluid particles, a few seconds), its
-// joined front against their data (tests/data/koshizuka_oka_1996_front.csv, a copy of
+// joined front against their data (configs/reference/koshizuka_oka_1996_front.csv, a copy of
 // ../shared/reference's) at every data point from T = 0.38 to 3.1.
 // Tolerance: at this resolution the front runs up to 20% ahead of the data (the release
 // at once against the experiment's plate, docs/validation.md; L/50 is as far ahead), so
@@ -29,7 +29,7 @@ TEST_CASE("Koshizuka & Oka at L/25: the front follows the experiment") {
                                   fmt::format("geometry.tank.max=[{},{}]", 4 * L + half, 0.4),
                                   fmt::format("geometry.fluid_blocks[0].min=[{},{}]", half, half),
                                   fmt::format("geometry.fluid_blocks[0].max=[{},{}]", L - half, 2 * L - half)});
-  std::ifstream in(std::string(SPH_SOURCE_DIR) + "/tests/data/koshizuka_oka_1996_front.csv");
+  std::ifstream in(std::string(SPH_SOURCE_DIR) + "/configs/reference/koshizuka_oka_1996_front.csv");
   REQUIRE(in);
   std::vector<double> T, Z;
   for (std::string line; std::getline(in, line);) {

@@ -1,4 +1,4 @@
-// The `sph` command: run, check and list plugins.
+// The `sph` command: run, check, list plugins, benchmark and sweep.
 #include <omp.h>
 
 #include <filesystem>
@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 
 #include "apps/sph/bench.hpp"
+#include "apps/sph/sweep.hpp"
 #include "core/config/errors.hpp"
 #include "core/registry/plugin_loader.hpp"
 #include "core/registry/registry.hpp"
@@ -29,7 +30,8 @@ void print_plugins(const sph::Registry& reg, const std::string& only) {
       if (!e.origin.empty()) fmt::print("  {:<22} from: {}\n", "", e.origin);
       if (!e.reference.empty()) fmt::print("  {:<22} ref: {}\n", "", e.reference);
       if (e.h_over_dx[1] > 0)
-        fmt::print("  {:<22} sound at h_over_dx in [{}, {}]: {}\n", "", e.h_over_dx[0], e.h_over_dx[1], e.h_over_dx_why);
+        fmt::print("  {:<22} sound at h_over_dx in [{}, {}]: {}\n", "", e.h_over_dx[0], e.h_over_dx[1],
+                   e.h_over_dx_why);
       for (const auto& p : e.params) {
         fmt::print("  {:<22}   {} ({}{}{}{}): {}\n", "", p.key, p.kind_name(),
                    p.fallback ? ", default " + *p.fallback : (p.required ? ", required" : ""),
@@ -94,6 +96,23 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0L, 1000000000L));
   bench->add_option("--steps", bench_opt.steps, "steps timed (default 200)")->check(CLI::Range(1L, 1000000000L));
 
+  sph::SweepOptions sweep_opt;
+  auto* sweep = app.add_subcommand(
+      "sweep", "run a sweep file's combinations (separate processes, -j at a time) and tabulate and chart them");
+  sweep->add_option("sweep_file", sweep_opt.file, "sweep YAML file (docs/sweeps.md)")->required();
+  sweep->add_option("-o,--output", sweep_opt.output_dir, "sweep folder (default results/sweeps/NAME)");
+  sweep->add_option("-j,--jobs", sweep_opt.jobs, "runs at once (default 1)")->check(CLI::Range(1, 1024));
+  sweep->add_option("-t,--threads", sweep_opt.threads, "OpenMP threads per run (default: cores / jobs)")
+      ->check(CLI::Range(1, 1024));
+  sweep->add_flag("--check", sweep_opt.check,
+                  "exit 6 if a run misses its expected outcome or its committed error (expected_errors)");
+  sweep->add_flag("--write-expected", sweep_opt.write_expected,
+                  "write the completed runs' errors to the sweep's expected_errors file");
+  sweep->add_flag("--list", sweep_opt.list, "print the runs (and which are finished) and stop");
+  sweep->add_flag(
+      "--no-charts", [&](std::int64_t) { sweep_opt.charts = false; }, "write the table only");
+  sweep->add_flag("-q,--quiet", sweep_opt.quiet, "no line per run");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -121,6 +140,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*bench) return sph::run_bench(bench_opt);
+    if (*sweep) return sph::run_sweep(sweep_opt);
     if (!resume_dir.empty()) scene_file = (std::filesystem::path(resume_dir) / "scene.resolved.yaml").string();
     const sph::Scene scene = sph::load_scene(scene_file, sets);
     if (*check) {

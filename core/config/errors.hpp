@@ -14,6 +14,7 @@ enum ExitCode : int {
   kExitRuntimeFailure = 3,  // the simulation failed while running; work so far is kept
   kExitIoError = 4,         // output could not be written
   kExitInterrupted = 5,     // stopped by SIGINT or SIGTERM after writing a checkpoint: `sph run --resume DIR`
+  kExitCheckFailed = 6,     // `sph sweep --check`: a run's outcome or error missed its expectation
 };
 
 // One problem in a scene, located in its file.

@@ -110,7 +110,9 @@ std::shared_ptr<spdlog::logger> make_logger(const std::filesystem::path& log_fil
 // second signal stops it at once.
 volatile std::sig_atomic_t g_stop_signal = 0;
 
-extern "C" void on_stop_signal(int sig) {
+// C++ linkage, so internal to this file: an `extern "C"` handler is one global symbol,
+// and a program defining its own of that name would take its place in the library.
+void on_stop_signal(int sig) {
   if (g_stop_signal) {
     std::signal(sig, SIG_DFL);
     std::raise(sig);

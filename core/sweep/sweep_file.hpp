@@ -1,0 +1,95 @@
+#pragma once
+// A sweep file (docs/sweeps.md): a base scene plus axes of overrides, expanded into the
+// list of runs `sph sweep` makes, with what to measure in each and what to expect.
+#include <filesystem>
+#include <limits>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/registry/registry.hpp"
+
+namespace sph::sweep {
+
+// What a run must end as: `outcome` completed, failed (with `cause`, empty: any cause)
+// or invalid (the scene checks refuse the combination).
+struct Expect {
+  std::string outcome = "completed";
+  std::string cause;
+  long long max_particles_out = -1;  // at most this many particles out (lost); -1: any
+  std::string text() const { return cause.empty() ? outcome : outcome + ":" + cause; }
+};
+
+// One run of the sweep.
+struct Combination {
+  std::string name;   // folder under runs/, unique in the sweep
+  std::string group;  // the group it came from
+  std::filesystem::path base;
+  // What this combination chooses, as (key, value) for the table's columns: the axes'
+  // keys and the slot of an each_plugin entry.
+  std::vector<std::pair<std::string, std::string>> choices;
+  std::vector<std::string> sets;  // every --set override, in order (sweep, group, choices)
+  std::optional<Expect> expect;
+};
+
+// Front position against a data set: x_data = value * length (m from `origin`) at
+// t = t_data / time_scale (s).
+struct FrontMetric {
+  std::filesystem::path data;
+  std::string t_column = "T", value_column = "Z";
+  double time_scale = 1, length = 1, origin = 0;
+  std::string series_column = "front_joined";
+};
+
+// Probe pressure against a data set: p_data = value * scale (Pa) at t = t_data / time_scale;
+// the simulated signal averaged over the past `filter` s, as a sensor does.
+struct PressureMetric {
+  std::filesystem::path data;
+  std::string t_column = "tstar", value_column = "median";
+  double time_scale = 1, scale = 1;
+  double filter = 1e-3;  // s
+};
+
+struct Metrics {
+  std::optional<FrontMetric> front;
+  std::optional<PressureMetric> pressure;
+  std::string probe;           // the probe whose pressure is compared and whose noise is measured
+  double noise_window = 0.01;  // s, width of the centred mean the noise is measured around
+  double t_min = 0;            // s: data before this time is left out (all metrics)
+  double t_max = std::numeric_limits<double>::infinity();  // s: and after this
+};
+
+// A stability map: runs of `group` (empty: all) on a grid of two choice keys, one panel per
+// value of a third.
+struct StabilityMap {
+  std::string x, y, panels, group;
+};
+
+// The pictures.
+struct Charts {
+  std::vector<StabilityMap> maps;
+  std::string error = "front";  // the error on the accuracy chart: front or pressure
+};
+
+// Tolerance of the committed errors: a run passes if error <= expected (1 + relative) + absolute.
+struct Tolerance {
+  double relative = 0.1;
+  double absolute = 0.5;  // percentage points
+};
+
+struct SweepFile {
+  std::filesystem::path file;
+  std::string name;
+  std::vector<Combination> runs;
+  Metrics metrics;
+  Charts charts;
+  std::filesystem::path expected_errors;  // committed errors (CSV), empty: none
+  Tolerance tolerance;
+};
+
+// Reads and expands a sweep file. Paths in it are relative to its folder. Throws
+// SceneError naming the file, line, key and what is allowed.
+SweepFile load_sweep(const std::filesystem::path& file, const Registry& registry = builtin_registry());
+
+}  // namespace sph::sweep
