@@ -91,6 +91,7 @@ sleep 2 # the runs see their parent die (SIGTERM), write a checkpoint and exit
 pgrep -f "run $src/configs/koshizuka_oka.yaml -o $work/kill" >/dev/null && fail "a run outlived the killed sweep"
 "$sph" sweep "$work/long.yaml" -j 2 -o "$work/kill" --no-charts >"$work/kill2.out" 2>&1 || fail "the restarted sweep failed"
 [ "$(rows "$work/kill")" = 4 ] || fail "the restarted sweep's table lacks runs"
+grep -l "resuming from" "$work"/kill/logs/*.log >/dev/null || fail "no run of the killed sweep resumed from its checkpoint"
 
 echo "== the same results, interrupted or not (times aside)"
 "$sph" sweep "$work/long.yaml" -j 2 -o "$work/ref" --no-charts >/dev/null 2>&1 || fail "the uninterrupted sweep failed"

@@ -95,10 +95,29 @@ TEST_CASE("explicit combinations carry their own name and expectation; groups th
                 "      - {time_step.cfl: 0.2}\n"));
   REQUIRE(sw.runs.size() == 2);
   CHECK(sw.runs[0].name == "g-bad");
-  CHECK(sw.runs[0].expect->outcome == "failed");
-  CHECK(sw.runs[0].expect->cause == "density_bound");
-  CHECK(sw.runs[1].expect->outcome == "completed");
+  CHECK(sw.runs[0].expect->accepts("failed", "density_bound"));
+  CHECK_FALSE(sw.runs[0].expect->accepts("failed", "nan"));
+  CHECK_FALSE(sw.runs[0].expect->accepts("completed", ""));
+  CHECK(sw.runs[1].expect->text() == "completed");
   CHECK(sw.runs[1].sets == std::vector<std::string>{"end_time=0.2", "time_step.cfl=0.2"});
+}
+
+TEST_CASE("expect_where sets the expectation of the runs whose choices match; alternatives accept either") {
+  const auto sw = sweep::load_sweep(
+      write("w.yaml", sweep_text("expect: completed\naxes:\n  physics.viscosity.alpha: [0, 0.1, 0.3]\n"
+                                 "  time_step.cfl: [0.2, 0.8]\nexpect_where:\n"
+                                 "  - {where: {time_step.cfl: 0.8}, expect: failed:density_bound}\n"
+                                 "  - {where: {time_step.cfl: 0.8, physics.viscosity.alpha: [0.1, 0.3]}, "
+                                 "expect: 'failed:density_bound|completed'}\n")));
+  REQUIRE(sw.runs.size() == 6);
+  CHECK(sw.runs[0].expect->text() == "completed");
+  CHECK(sw.runs[1].expect->text() == "failed:density_bound");
+  CHECK(sw.runs[3].expect->text() == "failed:density_bound|completed");
+  CHECK(sw.runs[3].expect->accepts("completed", ""));
+  CHECK(sw.runs[5].expect->accepts("failed", "density_bound"));
+  CHECK(contains(
+      error_of("axes:\n  time_step.cfl: [0.1]\nexpect_where:\n  - {where: {time_step.cfl: 9}, expect: failed}\n"),
+      "matches no run"));
 }
 
 TEST_CASE("a bad sweep file names the file, line, key and what is allowed") {

@@ -20,6 +20,7 @@
 #include <sstream>
 
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 #include <yaml-cpp/yaml.h>
 
 #include "core/config/errors.hpp"
@@ -112,16 +113,22 @@ void collect(Row& r, const fs::path& dir, const fs::path& log, int code, const s
     return;
   }
   const YAML::Node& y = *s;
-  const std::string status = y["status"].as<std::string>();
-  r.outcome = status == "completed" || status == "failed" || status == "interrupted" ? status : "error";
-  r.cause = y["failure_cause"] ? y["failure_cause"].as<std::string>() : "";
-  r.message = y["message"] ? y["message"].as<std::string>() : "";
-  r.t = y["t"].as<double>();
-  r.steps = y["steps"].as<long long>();
-  r.particles = y["fluid_particles"].as<long long>() + y["wall_particles"].as<long long>();
-  r.out = y["particles_out"].as<long long>();
-  r.wall = y["wall_seconds"].as<double>();
-  r.pss = y["particle_steps_per_second"].as<double>();
+  try {
+    const std::string status = y["status"].as<std::string>();
+    r.outcome = status == "completed" || status == "failed" || status == "interrupted" ? status : "error";
+    r.cause = y["failure_cause"] ? y["failure_cause"].as<std::string>() : "";
+    r.message = y["message"] ? y["message"].as<std::string>() : "";
+    r.t = y["t"].as<double>();
+    r.steps = y["steps"].as<long long>();
+    r.particles = y["fluid_particles"].as<long long>() + y["wall_particles"].as<long long>();
+    r.out = y["particles_out"].as<long long>();
+    r.wall = y["wall_seconds"].as<double>();
+    r.pss = y["particle_steps_per_second"].as<double>();
+  } catch (const YAML::Exception& e) {  // a summary from another version of sph
+    r.outcome = "error";
+    r.message = fmt::format("exit {}: {} cannot be read: {}", code, (dir / "summary.json").string(), e.what());
+    return;
+  }
   if (!fs::exists(dir / "series.csv")) return;
   try {
     r.m = sweep::measure_run(metrics, dir / "series.csv");
@@ -235,7 +242,7 @@ std::string judge(const Row& r, const sweep::SweepFile& sw,
   std::vector<std::string> fails;
   if (r.c->expect) {
     const auto& e = *r.c->expect;
-    if (r.outcome != e.outcome || (!e.cause.empty() && r.cause != e.cause))
+    if (!e.accepts(r.outcome, r.cause))
       fails.push_back(
           fmt::format("expected {}, got {}", e.text(), r.cause.empty() ? r.outcome : r.outcome + ":" + r.cause));
     if (e.max_particles_out >= 0 && r.out > e.max_particles_out)
@@ -310,6 +317,8 @@ int run_sweep(const SweepOptions& opt) {
   std::vector<Row> rows(sw.runs.size());
   std::vector<std::string> hashes(sw.runs.size());
   std::vector<Plan> plans(sw.runs.size());
+  const auto level = spdlog::get_level();
+  spdlog::set_level(spdlog::level::warn);  // each run logs its own scene's notes
   for (std::size_t i = 0; i < sw.runs.size(); ++i) {
     rows[i].c = &sw.runs[i];
     try {
@@ -324,6 +333,7 @@ int run_sweep(const SweepOptions& opt) {
       if (is.size() > 1) rows[i].message += fmt::format(" (and {} more)", is.size() - 1);
     }
   }
+  spdlog::set_level(level);
   if (opt.list) {
     const char* names[] = {"finished", "resume", "run", "invalid"};
     for (std::size_t i = 0; i < sw.runs.size(); ++i)

@@ -49,12 +49,26 @@ def outcome_key(r):
     return r["cause"] or "other" if r["outcome"] == "failed" else r["outcome"]
 
 
+SHORT = (("physics.", ""), ("viscosity.alpha", "alpha"), ("time_step.cfl", "cfl"), ("fluid.c0", "c0"),
+         ("density_filter.type=", ""), ("density_filter=", ""), ("density_diffusion=", ""),
+         ("tensile_correction=", "tensile "))
+
+
+def shorten(label):
+    for long, short in SHORT:
+        label = label.replace(long, short)
+    return label
+
+
 def labels(rows):
     """Each run's label: the parts of its name (after the group, split at '+') that not every run shares."""
     parts = [r["name"][len(r["group"]) + 1:].split("+") if r["name"].startswith(r["group"] + "-") else [r["name"]]
              for r in rows]
     common = set.intersection(*[set(p) for p in parts]) if len(parts) > 1 else set()
-    return [", ".join(x for x in p if x not in common) or r["name"] for p, r in zip(parts, rows)]
+    out = [shorten(", ".join(x for x in p if x not in common) or r["name"]) for p, r in zip(parts, rows)]
+    if len({r["group"] for r in rows}) > 1:  # the group says what the run's values are applied to
+        out = [f"{r['group']}: {lab}" for r, lab in zip(rows, out)]
+    return out
 
 
 def pareto(points):
@@ -83,8 +97,10 @@ def accuracy_chart(d, meta, rows):
         idx = [i for i, r in enumerate(done) if r["group"] == g]
         ax.plot([pts[i][0] for i in idx], [pts[i][1] for i in idx], "o", color=f"C{gi}", ms=5,
                 label=g if len(groups) > 1 else None)
+    # Every point labelled in a small sweep; in a large one the Pareto front's (the table has the rest).
     for i, (x, y) in enumerate(pts):
-        ax.annotate(lab[i], (x, y), fontsize=6, xytext=(3, 3), textcoords="offset points")
+        if len(pts) <= 24 or i in front:
+            ax.annotate(lab[i], (x, y), fontsize=6, xytext=(3, 3), textcoords="offset points")
     fx = [pts[i][0] for i in front]
     fy = [pts[i][1] for i in front]
     ax.step(fx, fy, where="post", color="k", lw=1, label="Pareto front")
@@ -95,7 +111,7 @@ def accuracy_chart(d, meta, rows):
     what = "front" if col.startswith("front") else "pressure-probe"
     ax.set_ylabel(f"{what} error against the data, rms (%)")
     failed = [r for r in rows if r["outcome"] != "completed"]
-    title = f"{meta['name']}: accuracy against cost"
+    title = f"{meta['name']}: accuracy against cost" + ("" if len(pts) <= 24 else ", the Pareto front labelled")
     if failed:
         title += f" ({len(failed)} runs did not complete: stability map)"
     ax.set_title(title, fontsize=10)
@@ -189,7 +205,7 @@ def main():
     with open(os.path.join(d, meta["table"]), newline="") as f:
         rows = list(csv.DictReader(f))
     made = [accuracy_chart(d, meta, rows)]
-    maps = meta["charts"]["maps"]
+    maps = meta["charts"].get("maps", [])
     for spec in maps:
         stem = "stability_map" + (f"_{spec['group']}" if len(maps) > 1 and spec["group"] else "")
         made.append(stability_map(d, meta, rows, spec, stem))

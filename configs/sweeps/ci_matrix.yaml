@@ -2,7 +2,8 @@
 # --check`): every plugin of every slot on the coarse box dam break, one at a time on the
 # default base (the others at their defaults, what the option needs of other slots from
 # the registry, required parameters below), then every density filter or diffusion term
-# x every viscosity. Generated over the registry: a new plugin joins the matrix at once.
+# x every viscosity x every wall model. Generated over the registry: a new plugin joins
+# the matrix at once.
 # Each run must complete with no particle out (none lost through a wall or out of the
 # domain), and its front error against Martin & Moyce's 2:1 column must stay within the
 # committed value (ci_matrix.expected.csv, `sph sweep --write-expected`) plus the
@@ -34,15 +35,30 @@ expect: {outcome: completed, max_particles_out: 0}
 groups:
   - name: plugin
     each_plugin: all
-  - name: filter_x_viscosity
+  - name: filter_x_viscosity_x_walls
     axes:
       physics.density_filter: ["*"]
       physics.viscosity: ["*"]
-  - name: diffusion_x_viscosity
+      physics.boundary: ["*"]
+  - name: diffusion_x_viscosity_x_walls
     set: ["physics.density_filter={type: none}"]
     axes:
       physics.density_diffusion: ["*"]
       physics.viscosity: ["*"]
+      physics.boundary: ["*"]
+# Known failures, measured (the sweep table gives cause and time), each a defect to mend,
+# not a tolerance: the modified dynamic boundary (mdbc) on this coarse box lets fluid
+# through the floor's inner row, about 11 particles by t = 0.28 to 0.33 s (the health
+# bound is 10), unless artificial viscosity damps the flow at the wall; with artificial
+# viscosity and Molteni's or Fourtakas' diffusion it leaks as well (Fourtakas: 9, under the
+# bound). A leak near the bound may land on either side of it on another CPU, so both are
+# accepted there; once mdbc is mended these runs complete with no particle out in the
+# table, and the rules go.
+expect_where:
+  - where: {physics.boundary: mdbc, physics.viscosity: [none, laminar, laminar_sps]}
+    expect: "failed:through_walls|completed"
+  - where: {physics.boundary: mdbc, physics.viscosity: artificial, physics.density_diffusion: [molteni, fourtakas]}
+    expect: "failed:through_walls|completed"
 metrics:
   front:
     data: ../reference/martin_moyce_1952_2to1.csv

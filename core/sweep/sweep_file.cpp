@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <map>
 #include <set>
+#include <sstream>
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
@@ -74,26 +75,32 @@ struct Reader {
   std::optional<Expect> expect(const YAML::Node& node, const std::string& path) {
     if (!node) return std::nullopt;
     Expect e;
-    if (node.IsScalar()) {  // completed | invalid | failed | failed:CAUSE
-      const std::string s = node.Scalar();
-      const auto colon = s.find(':');
-      e.outcome = s.substr(0, colon);
-      if (colon != std::string::npos) e.cause = s.substr(colon + 1);
+    std::string text;  // completed | invalid | failed | failed:CAUSE, alternatives joined by |
+    if (node.IsScalar()) {
+      text = node.Scalar();
     } else if (node.IsMap()) {
-      only(node, path, {"outcome", "cause", "max_particles_out"});
-      e.outcome = string(node["outcome"], path + ".outcome", "completed");
-      e.cause = string(node["cause"], path + ".cause");
+      only(node, path, {"outcome", "max_particles_out"});
+      text = string(node["outcome"], path + ".outcome", "completed");
       e.max_particles_out = static_cast<long long>(number(node["max_particles_out"], path + ".max_particles_out", -1));
     } else {
       fail(node, path,
-           "expected completed, invalid, failed, failed:CAUSE or {outcome: ..., cause: ..., max_particles_out: N}");
+           "expected completed, invalid, failed, failed:CAUSE (alternatives joined by |) or "
+           "{outcome: ..., max_particles_out: N}");
       return std::nullopt;
     }
-    if (std::find(kOutcomes.begin(), kOutcomes.end(), e.outcome) == kOutcomes.end())
-      fail(node, path, fmt::format("unknown outcome '{}'; allowed: {}", e.outcome, fmt::join(kOutcomes, ", ")));
-    if (!e.cause.empty() && e.outcome != "failed") fail(node, path, "a cause goes with outcome failed only");
-    if (!e.cause.empty() && std::find(kCauses.begin(), kCauses.end(), e.cause) == kCauses.end())
-      fail(node, path, fmt::format("unknown cause '{}'; allowed: {}", e.cause, fmt::join(kCauses, ", ")));
+    e.outcomes.clear();
+    std::stringstream ss(text);
+    for (std::string alt; std::getline(ss, alt, '|');) {
+      const auto colon = alt.find(':');
+      Expect::Outcome o{alt.substr(0, colon), colon == std::string::npos ? "" : alt.substr(colon + 1)};
+      if (std::find(kOutcomes.begin(), kOutcomes.end(), o.outcome) == kOutcomes.end())
+        fail(node, path, fmt::format("unknown outcome '{}'; allowed: {}", o.outcome, fmt::join(kOutcomes, ", ")));
+      if (!o.cause.empty() && o.outcome != "failed") fail(node, path, "a cause goes with outcome failed only");
+      if (!o.cause.empty() && std::find(kCauses.begin(), kCauses.end(), o.cause) == kCauses.end())
+        fail(node, path, fmt::format("unknown cause '{}'; allowed: {}", o.cause, fmt::join(kCauses, ", ")));
+      e.outcomes.push_back(o);
+    }
+    if (e.outcomes.empty()) fail(node, path, "an empty expectation");
     return e;
   }
 };
@@ -181,7 +188,7 @@ SweepFile load_sweep(const fs::path& file, const Registry& reg) {
   if (!root.IsMap()) throw SceneError({{file.string(), 0, 0, "", "a sweep file is a mapping (docs/sweeps.md)"}});
   rd.only(root, "",
           {"sweep_version", "name", "base", "set", "plugin_parameters", "expect", "groups", "axes", "combinations",
-           "each_plugin", "metrics", "charts", "expected_errors", "tolerance"});
+           "each_plugin", "expect_where", "metrics", "charts", "expected_errors", "tolerance"});
   if (!root["sweep_version"] || rd.number(root["sweep_version"], "sweep_version", 0) != 1)
     rd.fail(root["sweep_version"] ? root["sweep_version"] : root, "sweep_version", "required: sweep_version: 1");
 
@@ -334,6 +341,44 @@ SweepFile load_sweep(const fs::path& file, const Registry& reg) {
       c.sets.insert(c.sets.end(), p.sets.begin(), p.sets.end());
       c.expect = p.expect ? p.expect : gexpect;
       sw.runs.push_back(std::move(c));
+    }
+  }
+
+  // expect_where: the expectation of the runs whose choices match, over the groups' (known
+  // failures, each with its reason in the file); later rules win.
+  if (const YAML::Node ew = root["expect_where"]; ew) {
+    if (!ew.IsSequence())
+      rd.fail(ew, "expect_where", "expected a list of {where: {KEY: value or [values]}, expect: E}");
+    for (std::size_t i = 0; ew.IsSequence() && i < ew.size(); ++i) {
+      const std::string rp = fmt::format("expect_where[{}]", i);
+      const YAML::Node rule = ew[i];
+      if (!rule.IsMap() || !rule["where"] || !rule["where"].IsMap() || !rule["expect"]) {
+        rd.fail(rule, rp, "expected {where: {KEY: value or [values]}, expect: E}");
+        continue;
+      }
+      rd.only(rule, rp, {"where", "expect"});
+      const std::optional<Expect> e = rd.expect(rule["expect"], rp + ".expect");
+      std::size_t matched = 0;
+      for (auto& c : sw.runs) {
+        bool all = true;
+        for (const auto& kv : rule["where"]) {
+          const std::string key = kv.first.Scalar();
+          std::vector<std::string> allowed;
+          if (kv.second.IsSequence())
+            for (const auto& v : kv.second) allowed.push_back(value_text(v));
+          else
+            allowed.push_back(value_text(kv.second));
+          bool hit = false;
+          for (const auto& [ck, cv] : c.choices)
+            hit |= ck == key && std::find(allowed.begin(), allowed.end(), cv) != allowed.end();
+          all &= hit;
+        }
+        if (all) {
+          c.expect = e;
+          ++matched;
+        }
+      }
+      if (matched == 0) rd.fail(rule["where"], rp + ".where", "matches no run of the sweep");
     }
   }
 

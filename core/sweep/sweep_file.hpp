@@ -12,13 +12,26 @@
 
 namespace sph::sweep {
 
-// What a run must end as: `outcome` completed, failed (with `cause`, empty: any cause)
-// or invalid (the scene checks refuse the combination).
+// What a run must end as: one of `outcomes`, each completed, failed (with a cause, empty:
+// any cause) or invalid (the scene checks refuse the combination). Written
+// "failed:through_walls|completed": either. Alternatives are for runs near a threshold
+// (a leak of 11 particles against a bound of 10), whose side a CPU's rounding may change.
 struct Expect {
-  std::string outcome = "completed";
-  std::string cause;
+  struct Outcome {
+    std::string outcome, cause;
+  };
+  std::vector<Outcome> outcomes{{"completed", ""}};
   long long max_particles_out = -1;  // at most this many particles out (lost); -1: any
-  std::string text() const { return cause.empty() ? outcome : outcome + ":" + cause; }
+  bool accepts(const std::string& outcome, const std::string& cause) const {
+    for (const auto& o : outcomes)
+      if (o.outcome == outcome && (o.cause.empty() || o.cause == cause)) return true;
+    return false;
+  }
+  std::string text() const {
+    std::string t;
+    for (const auto& o : outcomes) t += (t.empty() ? "" : "|") + o.outcome + (o.cause.empty() ? "" : ":" + o.cause);
+    return t;
+  }
 };
 
 // One run of the sweep.
