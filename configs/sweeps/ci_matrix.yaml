@@ -48,7 +48,7 @@ groups:
       physics.boundary: ["*"]
 # Known failures, measured (the sweep table gives cause and time), each a defect to mend,
 # not a tolerance: the modified dynamic boundary (mdbc) on this coarse box lets fluid
-# through the floor's inner row, about 11 particles by t = 0.28 to 0.33 s (the health
+# through the floor's inner row, 11 or 12 particles by t = 0.14 to 0.39 s (the health
 # bound is 10), unless artificial viscosity damps the flow at the wall; with artificial
 # viscosity and Molteni's or Fourtakas' diffusion it leaks as well (Fourtakas: 9, under the
 # bound). A leak near the bound may land on either side of it on another CPU, so both are
