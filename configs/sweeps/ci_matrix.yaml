@@ -35,30 +35,38 @@ expect: {outcome: completed, max_particles_out: 0}
 groups:
   - name: plugin
     each_plugin: all
+  # The crossed groups run on walls four bcc rows deep (2 dx, 0.08 m; the default is two,
+  # dx/2 deep), a base every wall model holds: mdbc's wall particles take the fluid's own
+  # density, so at the thin, fast front (p near 0) only viscosity resists a particle
+  # approaching them, and through two rows it leaks: with no, laminar or laminar + SPS
+  # viscosity 11 or 12 particles pass the floor's inner row by 0.14 to 0.39 s (the health
+  # bound is 10), with artificial viscosity and Molteni's or Fourtakas' diffusion 9 to 11;
+  # three rows hold (measured, docs/sweeps.md). The one-at-a-time group above keeps the
+  # default walls.
   - name: filter_x_viscosity_x_walls
+    set: [geometry.tank.layers=4]
     axes:
       physics.density_filter: ["*"]
       physics.viscosity: ["*"]
       physics.boundary: ["*"]
   - name: diffusion_x_viscosity_x_walls
-    set: ["physics.density_filter={type: none}"]
+    set: ["physics.density_filter={type: none}", geometry.tank.layers=4]
     axes:
       physics.density_diffusion: ["*"]
       physics.viscosity: ["*"]
       physics.boundary: ["*"]
-# Known failures, measured (the sweep table gives cause and time), each a defect to mend,
-# not a tolerance: the modified dynamic boundary (mdbc) on this coarse box lets fluid
-# through the floor's inner row, 11 or 12 particles by t = 0.14 to 0.39 s (the health
-# bound is 10), unless artificial viscosity damps the flow at the wall; with artificial
-# viscosity and Molteni's or Fourtakas' diffusion it leaks as well (Fourtakas: 9, under the
-# bound). A leak near the bound may land on either side of it on another CPU, so both are
-# accepted there; once mdbc is mended these runs complete with no particle out in the
-# table, and the rules go.
+# Known failures (measured; docs/sweeps.md): on the four-row walls mdbc still fails with
+# neither a density filter nor a diffusion term and no artificial viscosity: the density
+# leaves the bound at 0.35 s with no or laminar viscosity (3 particles out by then), and with
+# laminar + SPS 10 particles pass the floor, at the bound. Nothing but the walls' pressure
+# holds the raw continuity density there; DualSPHysics runs mdbc with density diffusion.
+# A run near a bound may land on either side of it on another CPU: every such outcome is
+# accepted for these six runs, and the table shows which.
 expect_where:
-  - where: {physics.boundary: mdbc, physics.viscosity: [none, laminar, laminar_sps]}
-    expect: "failed:through_walls|completed"
-  - where: {physics.boundary: mdbc, physics.viscosity: artificial, physics.density_diffusion: [molteni, fourtakas]}
-    expect: "failed:through_walls|completed"
+  - where: {physics.boundary: mdbc, physics.density_filter: none, physics.viscosity: [none, laminar, laminar_sps]}
+    expect: "failed:density_bound|failed:through_walls|completed"
+  - where: {physics.boundary: mdbc, physics.density_diffusion: none, physics.viscosity: [none, laminar, laminar_sps]}
+    expect: "failed:density_bound|failed:through_walls|completed"
 metrics:
   front:
     data: ../reference/martin_moyce_1952_2to1.csv
