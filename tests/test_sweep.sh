@@ -114,4 +114,11 @@ code=0
 grep -q "bad.yaml:7" "$work/bad.out" || fail "no file:line in: $(cat "$work/bad.out")"
 grep -q "allowed: .*axes" "$work/bad.out" || fail "no allowed keys in: $(cat "$work/bad.out")"
 [ -e "$work/bad" ] && fail "a refused sweep made its folder"
+
+echo "== a sweep none of whose runs the scene checks accept: exit 2, with the reason"
+sed 's/^axes:/axes:\n  physics.kernel: [wendlnd]/' "$work/short.yaml" >"$work/typo.yaml"
+code=0
+"$sph" sweep "$work/typo.yaml" -o "$work/typo" >"$work/typo.out" 2>&1 || code=$?
+[ "$code" = 2 ] || fail "a sweep with no valid run exits 2, not $code"
+grep -q "is invalid: .*wendlnd" "$work/typo.out" || fail "no reason in: $(cat "$work/typo.out")"
 echo "all sweep checks passed"

@@ -336,10 +336,27 @@ int run_sweep(const SweepOptions& opt) {
   spdlog::set_level(level);
   if (opt.list) {
     const char* names[] = {"finished", "resume", "run", "invalid"};
-    for (std::size_t i = 0; i < sw.runs.size(); ++i)
+    for (std::size_t i = 0; i < sw.runs.size(); ++i) {
       fmt::print("{:<9} {}  --set {}\n", names[static_cast<int>(plans[i])], sw.runs[i].name,
                  fmt::join(sw.runs[i].sets, " "));
+      if (plans[i] == Plan::invalid) fmt::print("          {}\n", rows[i].message);
+    }
     return kExitOk;
+  }
+  // Refused combinations are rows of the table, but a sweep none of whose runs can start
+  // is a mistake in the sweep file (a misspelt value), not a result.
+  const auto invalid = static_cast<std::size_t>(std::count(plans.begin(), plans.end(), Plan::invalid));
+  if (invalid > 0) {
+    std::size_t shown = 0;
+    for (std::size_t i = 0; i < sw.runs.size() && shown < 3; ++i)
+      if (plans[i] == Plan::invalid && !(sw.runs[i].expect && sw.runs[i].expect->accepts("invalid", ""))) {
+        fmt::print(stderr, "{} is invalid: {}\n", sw.runs[i].name, rows[i].message);
+        ++shown;
+      }
+    if (invalid == sw.runs.size()) {
+      fmt::print(stderr, "error: every run of {} is refused by the scene checks: nothing to run\n", opt.file);
+      return kExitSceneError;
+    }
   }
 
   std::error_code ec;
@@ -372,8 +389,7 @@ int run_sweep(const SweepOptions& opt) {
   if (!opt.quiet)
     fmt::print(
         "sweep {}: {} runs ({} finished before, {} invalid, {} to run), {} at a time, {} threads each\n  in {}\n",
-        sw.name, sw.runs.size(), reused, std::count(plans.begin(), plans.end(), Plan::invalid), queue.size(), opt.jobs,
-        threads, dir.string());
+        sw.name, sw.runs.size(), reused, invalid, queue.size(), opt.jobs, threads, dir.string());
 
   struct sigaction sa {};
   sa.sa_handler = on_sweep_signal;
