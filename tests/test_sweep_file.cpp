@@ -63,6 +63,11 @@ TEST_CASE("axes expand to their full factorial, the first axis outermost, with u
   for (const auto& r : sw.runs) names.insert(r.name);
   CHECK(names.size() == 6);
   CHECK(sw.runs[0].name == "t-viscosity.alpha=0+time_step.cfl=0.1");
+  // A repeated value makes a repeated name: -2, -3 after it.
+  const auto rep = sweep::load_sweep(write("r.yaml", sweep_text("axes:\n  time_step.cfl: [0.1, 0.1, 0.1]\n")));
+  REQUIRE(rep.runs.size() == 3);
+  CHECK(rep.runs[1].name == rep.runs[0].name + "-2");
+  CHECK(rep.runs[2].name == rep.runs[0].name + "-3");
 }
 
 TEST_CASE("'*' and each_plugin: every registered plugin of the slot, with what it needs") {
@@ -133,6 +138,9 @@ TEST_CASE("a bad sweep file names the file, line, key and what is allowed") {
   CHECK(contains(e, "needs a slot's key"));
   e = error_of("axes:\n  time_step.cfl: []\n");
   CHECK(contains(e, "non-empty list"));
+  std::string big = "axes:\n";
+  for (int k = 0; k < 6; ++k) big += fmt::format("  k{}: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]\n", k);
+  CHECK(contains(error_of(big), "more than 100000 runs"));
   e = error_of("each_plugin: [kernels]\n");
   CHECK(contains(e, "unknown slot 'kernels'"));
   e = error_of("axes:\n  time_step.cfl: [0.1]\nmetrics:\n  front: {data: nowhere.csv}\n");

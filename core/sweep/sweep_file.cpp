@@ -1,6 +1,7 @@
 #include "core/sweep/sweep_file.hpp"
 
 #include <algorithm>
+#include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
@@ -28,6 +29,13 @@ struct Reader {
   void fail(const YAML::Node& at, const std::string& path, const std::string& message) {
     const YAML::Mark m = at.Mark();
     issues.push_back({file, m.is_null() ? 0 : m.line + 1, m.is_null() ? 0 : m.column + 1, path, message});
+  }
+
+  // Whether `node` is a mapping; if not, that is the problem at `path`.
+  bool is_map(const YAML::Node& node, const std::string& path) {
+    if (node.IsMap()) return true;
+    fail(node, path, "expected a mapping KEY: value");
+    return false;
   }
 
   // The keys of map `node` must be among `allowed`.
@@ -176,12 +184,18 @@ std::string run_name(const std::string& group, const Partial& p) {
 }  // namespace
 
 SweepFile load_sweep(const fs::path& file, const Registry& reg) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw SceneError({{file.string(), 0, 0, "", "cannot read the sweep file"}});
+  std::stringstream text;
+  text << in.rdbuf();
+  return load_sweep_text(text.str(), file, reg);
+}
+
+SweepFile load_sweep_text(const std::string& text, const fs::path& file, const Registry& reg) {
   Reader rd{file.string(), {}};
   YAML::Node root;
   try {
-    root = YAML::LoadFile(file.string());
-  } catch (const YAML::BadFile&) {
-    throw SceneError({{file.string(), 0, 0, "", "cannot read the sweep file"}});
+    root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw SceneError({{file.string(), e.mark.line + 1, e.mark.column + 1, "", e.msg}});
   }
@@ -197,7 +211,8 @@ SweepFile load_sweep(const fs::path& file, const Registry& reg) {
     const std::string s = rd.string(n, key);
     if (s.empty()) return {};
     const fs::path p = fs::path(s).is_absolute() ? fs::path(s) : dir / s;
-    if (!fs::exists(p)) rd.fail(n, key, fmt::format("no such file: {}", p.string()));
+    std::error_code ec;  // a name too long or unreadable is "no such file", not an exception
+    if (!fs::exists(p, ec)) rd.fail(n, key, fmt::format("no such file: {}", p.string()));
     return p.lexically_normal();
   };
 
@@ -230,7 +245,20 @@ SweepFile load_sweep(const fs::path& file, const Registry& reg) {
     groups.push_back({root, ""});
   }
 
+  // More runs than any machine would run is a mistake in the file (an axis too many), and
+  // expanding it would exhaust the memory first.
+  constexpr std::size_t kMaxRuns = 100000;
+  std::size_t total = 0;
+  auto cross_within = [&](const std::vector<Partial>& a, const std::vector<Partial>& b, const YAML::Node& at,
+                          const std::string& path) {
+    if (!a.empty() && !b.empty() && (a.size() > kMaxRuns / b.size() || total + a.size() * b.size() > kMaxRuns)) {
+      rd.fail(at, path, fmt::format("the sweep would have more than {} runs", kMaxRuns));
+      throw SceneError(rd.issues);
+    }
+    return cross(a, b);
+  };
   std::set<std::string> names;
+  std::map<std::string, int> next_suffix;
   for (const auto& [g, gpath] : groups) {
     const std::string pre = gpath.empty() ? "" : gpath + ".";
     if (!g.IsMap()) {
@@ -265,7 +293,7 @@ SweepFile load_sweep(const fs::path& file, const Registry& reg) {
         }
         for (const auto& n : reg.names(slot)) each.push_back(choose_plugin(reg, params, slot, n));
       }
-      runs = cross(runs, each);
+      runs = cross_within(runs, each, ep, pre + "each_plugin");
     }
     if (const YAML::Node cs = g["combinations"]; cs) {  // an explicit list
       if (!cs.IsSequence()) {
@@ -295,7 +323,7 @@ SweepFile load_sweep(const fs::path& file, const Registry& reg) {
           }
           list.push_back(std::move(p));
         }
-        runs = cross(runs, list);
+        runs = cross_within(runs, list, cs, pre + "combinations");
       }
     }
     if (const YAML::Node axes = g["axes"]; axes) {  // full factorial, the first axis outermost
@@ -325,7 +353,7 @@ SweepFile load_sweep(const fs::path& file, const Registry& reg) {
             p.sets.push_back(key + "=" + value_text(v));
             values.push_back(std::move(p));
           }
-          runs = cross(runs, values);
+          runs = cross_within(runs, values, kv.first, apath);
         }
       }
     }
@@ -333,8 +361,11 @@ SweepFile load_sweep(const fs::path& file, const Registry& reg) {
       Combination c;
       c.group = gname;
       c.base = gbase;
-      c.name = run_name(gname, p);
-      for (int k = 2; names.count(c.name); ++k) c.name = run_name(gname, p) + fmt::format("-{}", k);
+      // Unique names: a repeated one gets -2, -3, ... (each base name remembers its next).
+      const std::string stem = run_name(gname, p);
+      c.name = stem;
+      for (int& k = next_suffix.try_emplace(stem, 2).first->second; names.count(c.name); ++k)
+        c.name = stem + fmt::format("-{}", k);
       names.insert(c.name);
       c.choices = p.choices;
       c.sets = gsets;
@@ -342,6 +373,7 @@ SweepFile load_sweep(const fs::path& file, const Registry& reg) {
       c.expect = p.expect ? p.expect : gexpect;
       sw.runs.push_back(std::move(c));
     }
+    total = sw.runs.size();
   }
 
   // expect_where: the expectation of the runs whose choices match, over the groups' (known
@@ -382,9 +414,9 @@ SweepFile load_sweep(const fs::path& file, const Registry& reg) {
     }
   }
 
-  if (const YAML::Node m = root["metrics"]; m) {
+  if (const YAML::Node m = root["metrics"]; m && rd.is_map(m, "metrics")) {
     rd.only(m, "metrics", {"front", "pressure", "probe", "noise_window", "t_min", "t_max"});
-    if (const YAML::Node f = m["front"]; f) {
+    if (const YAML::Node f = m["front"]; f && rd.is_map(f, "metrics.front")) {
       rd.only(f, "metrics.front",
               {"data", "t_column", "value_column", "time_scale", "length", "origin", "series_column"});
       FrontMetric fm;
@@ -398,7 +430,7 @@ SweepFile load_sweep(const fs::path& file, const Registry& reg) {
       fm.series_column = rd.string(f["series_column"], "metrics.front.series_column", fm.series_column);
       sw.metrics.front = fm;
     }
-    if (const YAML::Node p = m["pressure"]; p) {
+    if (const YAML::Node p = m["pressure"]; p && rd.is_map(p, "metrics.pressure")) {
       rd.only(p, "metrics.pressure", {"data", "t_column", "value_column", "time_scale", "scale", "filter"});
       PressureMetric pm;
       if (!p["data"]) rd.fail(p, "metrics.pressure.data", "required: the data file (CSV)");
@@ -416,7 +448,7 @@ SweepFile load_sweep(const fs::path& file, const Registry& reg) {
     sw.metrics.t_min = rd.number(m["t_min"], "metrics.t_min", 0);
     sw.metrics.t_max = rd.number(m["t_max"], "metrics.t_max", sw.metrics.t_max, true);
   }
-  if (const YAML::Node c = root["charts"]; c) {
+  if (const YAML::Node c = root["charts"]; c && rd.is_map(c, "charts")) {
     rd.only(c, "charts", {"maps", "error"});
     sw.charts.error = rd.string(c["error"], "charts.error", "front");
     if (sw.charts.error != "front" && sw.charts.error != "pressure")
@@ -442,7 +474,7 @@ SweepFile load_sweep(const fs::path& file, const Registry& reg) {
     const std::string s = rd.string(root["expected_errors"], "expected_errors");
     sw.expected_errors = (fs::path(s).is_absolute() ? fs::path(s) : dir / s).lexically_normal();
   }
-  if (const YAML::Node t = root["tolerance"]; t) {
+  if (const YAML::Node t = root["tolerance"]; t && rd.is_map(t, "tolerance")) {
     rd.only(t, "tolerance", {"relative", "absolute"});
     sw.tolerance.relative = rd.number(t["relative"], "tolerance.relative", sw.tolerance.relative);
     sw.tolerance.absolute = rd.number(t["absolute"], "tolerance.absolute", sw.tolerance.absolute);

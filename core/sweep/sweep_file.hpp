@@ -105,4 +105,9 @@ struct SweepFile {
 // SceneError naming the file, line, key and what is allowed.
 SweepFile load_sweep(const std::filesystem::path& file, const Registry& registry = builtin_registry());
 
+// Same, from YAML text; `file` names it in messages and is what relative paths start from
+// (the fuzzer, tests).
+SweepFile load_sweep_text(const std::string& text, const std::filesystem::path& file,
+                          const Registry& registry = builtin_registry());
+
 }  // namespace sph::sweep

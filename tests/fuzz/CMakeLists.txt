@@ -1,6 +1,7 @@
-# libFuzzer target for the scene loader (scripts/check_code.sh runs it for a bounded
-# time): YAML text in, a Scene or a SceneError out; anything else (another exception, a
-# crash, a sanitizer report, a hang) is a bug, and its input goes to regressions/.
+# libFuzzer targets for the scene loader and the sweep-file loader (scripts/check_code.sh
+# runs each for a bounded time): YAML text in, a Scene (a SweepFile) or a SceneError out;
+# anything else (another exception, a crash, a sanitizer report, a hang) is a bug, and its
+# input goes to regressions/ (regressions/sweeps/).
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "SPH_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
 endif()
@@ -12,10 +13,19 @@ set(loader
   ${PROJECT_SOURCE_DIR}/core/registry/plugin_loader.cpp
   ${PROJECT_SOURCE_DIR}/core/scene/scene.cpp
   ${PROJECT_SOURCE_DIR}/plugins/builtin_plugins.cpp)
-add_executable(fuzz_scene fuzz_scene.cpp ${loader})
-target_include_directories(fuzz_scene PRIVATE ${PROJECT_SOURCE_DIR})
-target_compile_options(fuzz_scene PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
-                                          -fno-omit-frame-pointer -g -O1)
-target_link_options(fuzz_scene PRIVATE -fsanitize=fuzzer,address,undefined)
-target_link_libraries(fuzz_scene PRIVATE Eigen3::Eigen yaml-cpp spdlog::spdlog fmt::fmt OpenMP::OpenMP_CXX
-                                         ${CMAKE_DL_LIBS})
+# The loader compiled once, with the fuzzers' instrumentation, for both targets.
+set(fuzz_flags -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g
+               -O1)
+set(fuzz_libs Eigen3::Eigen yaml-cpp spdlog::spdlog fmt::fmt OpenMP::OpenMP_CXX ${CMAKE_DL_LIBS})
+add_library(fuzz_loader OBJECT ${loader} ${PROJECT_SOURCE_DIR}/core/sweep/sweep_file.cpp)
+target_include_directories(fuzz_loader PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_options(fuzz_loader PRIVATE ${fuzz_flags})
+target_link_libraries(fuzz_loader PRIVATE ${fuzz_libs})
+foreach(name fuzz_scene fuzz_sweep)
+  add_executable(${name} ${name}.cpp $<TARGET_OBJECTS:fuzz_loader>)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
+                                         -fno-omit-frame-pointer -g -O1)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(${name} PRIVATE ${fuzz_libs})
+endforeach()
