@@ -394,7 +394,7 @@ int run_sweep(const SweepOptions& opt) {
   struct sigaction sa {};
   sa.sa_handler = on_sweep_signal;
   sigemptyset(&sa.sa_mask);
-  sa.sa_flags = 0;  // no SA_RESTART: waitpid returns on the signal
+  sa.sa_flags = 0;
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
 
@@ -432,8 +432,13 @@ int run_sweep(const SweepOptions& opt) {
     }
     if (running.empty()) break;
     int status = 0;
-    const pid_t pid = waitpid(-1, &status, 0);
-    if (pid < 0) continue;  // EINTR: a signal; the loop forwards it
+    // Polled, not blocking: a signal that lands between the loop's check of g_stop and a
+    // blocking wait would go unseen until a run ended.
+    const pid_t pid = waitpid(-1, &status, WNOHANG);
+    if (pid <= 0) {
+      usleep(20000);
+      continue;
+    }
     const auto it = running.find(pid);
     if (it == running.end()) continue;
     const std::size_t i = it->second;
