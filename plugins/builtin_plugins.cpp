@@ -439,12 +439,17 @@ void register_boundaries(Registry& r) {
                              "wall velocity -v(ghost) (English et al.'s no-slip); false: zero, DualSPHysics' default")
                   .def("false")},
          .dimensions = {2, 3},
-         .make = [](const Params& p, const BuildContext& c) {
-           return for_run_dimension(c.dimension, [&](auto d) {
-             return std::any(std::shared_ptr<BoundaryModel<d()>>(std::make_shared<ModifiedDynamicBoundary<d()>>(
-                 p.boolean("clamp_density_to_rho0"), p.real("min_determinant"), p.boolean("no_slip"))));
-           });
-         }});
+         .make =
+             [](const Params& p, const BuildContext& c) {
+               return for_run_dimension(c.dimension, [&](auto d) {
+                 return std::any(std::shared_ptr<BoundaryModel<d()>>(std::make_shared<ModifiedDynamicBoundary<d()>>(
+                     p.boolean("clamp_density_to_rho0"), p.real("min_determinant"), p.boolean("no_slip"))));
+               });
+             },
+         .min_wall_depth_h = 1.0,
+         .min_wall_depth_why =
+             "its wall particles carry the fluid's own density, so at a thin, fast front only viscosity holds a "
+             "particle off shallower walls (the coarse box leaks through two bcc rows, docs/sweeps.md)"});
   r.add({.slot = "boundary",
          .name = "repulsive_monaghan",
          .summary = "one row of wall particles with a Lennard-Jones repulsion D[(r0/r)^12 - (r0/r)^4] r/r^2; free slip",

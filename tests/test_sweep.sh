@@ -29,6 +29,13 @@ EOF
 sed 's/END/0.3/' "$work/small.yaml" >"$work/short.yaml"
 sed 's/END/0.6/' "$work/small.yaml" >"$work/long.yaml"
 rows() { grep -c '^small-' "$1/sweep.csv" || true; }
+# sph_exits CODE OUT ARGS...: `sph ARGS` with its output in OUT must exit CODE.
+sph_exits() {
+  local want=$1 out=$2 code=0
+  shift 2
+  "$sph" "$@" >"$out" 2>&1 || code=$?
+  [ "$code" = "$want" ] || fail "sph $* exits $code, not $want: $(tail -3 "$out")"
+}
 # Columns: 1 name, 5 outcome, 12 front_error_pct, 13 front_points.
 # Two tables agree: the same runs with the same outcomes, front errors within 0.5% of each
 # other (a run stopped by a signal resumes from a checkpoint taken mid-step, which matches
@@ -100,25 +107,19 @@ same_table "$work/ref" "$work/kill" || fail "the killed sweep's table differs"
 
 echo "== a missed expectation fails --check with exit 6"
 sed 's/^metrics:/expect: failed\nmetrics:/' "$work/short.yaml" >"$work/wrong.yaml"
-code=0
-"$sph" sweep "$work/wrong.yaml" -o "$work/whole" --check --no-charts >"$work/wrong.out" 2>&1 || code=$?
-[ "$code" = 6 ] || fail "--check with a missed expectation exits 6, not $code"
+sph_exits 6 "$work/wrong.out" sweep "$work/wrong.yaml" -o "$work/whole" --check --no-charts
 grep -q "expected failed, got completed" "$work/wrong.out" || fail "no word of what was expected"
 grep -q "4 finished before" "$work/wrong.out" || fail "the check reran finished runs"
 
 echo "== a bad sweep file: exit 2, naming the file, line, key and what is allowed"
 sed 's/^axes:/axis:/' "$work/short.yaml" >"$work/bad.yaml"
-code=0
-"$sph" sweep "$work/bad.yaml" -o "$work/bad" >"$work/bad.out" 2>&1 || code=$?
-[ "$code" = 2 ] || fail "a bad sweep file exits 2, not $code"
+sph_exits 2 "$work/bad.out" sweep "$work/bad.yaml" -o "$work/bad"
 grep -q "bad.yaml:7" "$work/bad.out" || fail "no file:line in: $(cat "$work/bad.out")"
 grep -q "allowed: .*axes" "$work/bad.out" || fail "no allowed keys in: $(cat "$work/bad.out")"
 [ -e "$work/bad" ] && fail "a refused sweep made its folder"
 
 echo "== a sweep none of whose runs the scene checks accept: exit 2, with the reason"
 sed 's/^axes:/axes:\n  physics.kernel: [wendlnd]/' "$work/short.yaml" >"$work/typo.yaml"
-code=0
-"$sph" sweep "$work/typo.yaml" -o "$work/typo" >"$work/typo.out" 2>&1 || code=$?
-[ "$code" = 2 ] || fail "a sweep with no valid run exits 2, not $code"
+sph_exits 2 "$work/typo.out" sweep "$work/typo.yaml" -o "$work/typo"
 grep -q "is invalid: .*wendlnd" "$work/typo.out" || fail "no reason in: $(cat "$work/typo.out")"
 echo "all sweep checks passed"

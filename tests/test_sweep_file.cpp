@@ -166,8 +166,18 @@ TEST_CASE("metrics: rms front error, filtered pressure error and noise on known 
     press += fmt::format("{},{}\n", 10 * t, 1000 * t / 100);
   }
   sweep::Metrics m;
-  m.front = sweep::FrontMetric{write("front.csv", front), "T", "Z", 10, 0.5, 0.02, "front_joined"};
-  m.pressure = sweep::PressureMetric{write("p.csv", press), "tstar", "median", 10, 100, P};
+  sweep::FrontMetric fm;
+  fm.data.file = write("front.csv", front);
+  fm.data.time_scale = 10;
+  fm.length = 0.5;
+  fm.origin = 0.02;
+  m.front = fm;
+  sweep::PressureMetric pm;
+  pm.data.file = write("p.csv", press);
+  pm.data.time_scale = 10;
+  pm.scale = 100;
+  pm.filter = P;
+  m.pressure = pm;
   m.probe = "sensor";
   m.noise_window = P;
   const sweep::RunMetrics r = sweep::measure_run(m, s);

@@ -32,6 +32,8 @@ void print_plugins(const sph::Registry& reg, const std::string& only) {
       if (e.h_over_dx[1] > 0)
         fmt::print("  {:<22} sound at h_over_dx in [{}, {}]: {}\n", "", e.h_over_dx[0], e.h_over_dx[1],
                    e.h_over_dx_why);
+      if (e.min_wall_depth_h > 0)
+        fmt::print("  {:<22} walls at least {} h deep: {}\n", "", e.min_wall_depth_h, e.min_wall_depth_why);
       for (const auto& p : e.params) {
         fmt::print("  {:<22}   {} ({}{}{}{}): {}\n", "", p.key, p.kind_name(),
                    p.fallback ? ", default " + *p.fallback : (p.required ? ", required" : ""),

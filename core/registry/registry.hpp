@@ -66,6 +66,10 @@ struct PluginEntry {
   // the scene check refuses others. {0, 0}: any (other slots).
   std::array<double, 2> h_over_dx{0, 0};
   std::string h_over_dx_why{};  // what goes wrong outside the range, for the message
+  // Wall models: the least depth of the tank's wall rows, in smoothing lengths h, at which
+  // the model holds fast shallow flow; `sph run` warns below it. 0: any.
+  double min_wall_depth_h = 0;
+  std::string min_wall_depth_why{};  // what goes wrong on shallower walls, for the warning
 
   bool supports(int dim) const;
 };

@@ -272,18 +272,19 @@ int run_dimension(const Scene& scene, const fs::path& dir, const RunOptions& opt
         particles * static_cast<double>(s.fluid.bytes_per_particle()) / (1024.0 * 1024.0),
         (scene.end_time - s.t) / sim.last_dt());
   }
-  // mDBC's wall particles carry the fluid's own density: at a thin, fast front (p near 0)
-  // only viscosity holds a particle off walls shallower than h, and the coarse box's two
-  // bcc rows (dx/2 deep) let 11 particles through its floor by 0.4 s where three held
-  // (docs/sweeps.md, the CI matrix).
-  if (scene.has_tank && scene.resolved["physics"]["boundary"]["type"].as<std::string>() == "mdbc") {
-    const double depth = scene.tank_layers * row_spacing(scene.dx, scene.lattice);
-    if (depth < scene.h)
+  // A wall model that needs deeper walls than the tank has (PluginEntry::min_wall_depth_h).
+  if (const PluginEntry* wall =
+          scene.has_tank
+              ? scene.registry().find("boundary", scene.resolved["physics"]["boundary"]["type"].as<std::string>())
+              : nullptr;
+      wall && wall->min_wall_depth_h > 0) {
+    const double row = row_spacing(scene.dx, scene.lattice), depth = scene.tank_layers * row;
+    if (depth < wall->min_wall_depth_h * scene.h)
       spdlog::warn(
-          "mdbc with walls {} rows deep ({:.3g} m) against h = {:.3g} m: fast shallow flow may pass through them; "
-          "geometry.tank.layers = {} makes them at least h deep",
-          scene.tank_layers, depth, scene.h,
-          static_cast<int>(std::ceil(scene.h / row_spacing(scene.dx, scene.lattice))));
+          "{} with walls {} rows deep ({:.3g} m) against h = {:.3g} m: {}; geometry.tank.layers = {} makes them "
+          "{} h deep",
+          wall->name, scene.tank_layers, depth, scene.h, wall->min_wall_depth_why,
+          static_cast<int>(std::ceil(wall->min_wall_depth_h * scene.h / row)), wall->min_wall_depth_h);
   }
 
   fs::create_directories(dir / "frames");

@@ -78,6 +78,17 @@ std::vector<double> trailing_mean(const std::vector<double>& t, const std::vecto
   return out;
 }
 
+// A data set's times (s) and values.
+struct Data {
+  std::vector<double> t, value;
+};
+Data read_data(const DataColumns& d) {
+  const CsvTable table = read_csv(d.file);
+  Data out{table.column(d.t_column), table.column(d.value_column)};
+  for (double& t : out.t) t /= d.time_scale;
+  return out;
+}
+
 }  // namespace
 
 RunMetrics measure_run(const Metrics& m, const std::filesystem::path& series_csv) {
@@ -94,13 +105,11 @@ RunMetrics measure_run(const Metrics& m, const std::filesystem::path& series_csv
   }
   if (m.front) {
     const FrontMetric& f = *m.front;
-    const CsvTable d = read_csv(f.data);
-    const auto& td = d.column(f.t_column);
-    const auto& zd = d.column(f.value_column);
+    const Data d = read_data(f.data);
     const auto& xs = s.column(f.series_column);
     double sum = 0;
-    for (std::size_t i = 0; i < td.size(); ++i) {
-      const double time = td[i] / f.time_scale, x_exp = zd[i] * f.length;
+    for (std::size_t i = 0; i < d.t.size(); ++i) {
+      const double time = d.t[i], x_exp = d.value[i] * f.length;
       const double x_sph = interp(t, xs, time) - f.origin;
       if (!in_range(time) || !std::isfinite(x_sph) || !(x_exp > 0)) continue;
       sum += std::pow((x_sph - x_exp) / x_exp, 2);
@@ -112,16 +121,14 @@ RunMetrics measure_run(const Metrics& m, const std::filesystem::path& series_csv
     std::vector<double> p = s.column("p_" + m.probe);
     if (m.pressure) {
       const PressureMetric& pm = *m.pressure;
-      const CsvTable d = read_csv(pm.data);
-      const auto& td = d.column(pm.t_column);
-      const auto& pd = d.column(pm.value_column);
+      const Data d = read_data(pm.data);
       std::vector<double> dry0 = p;  // a probe with no fluid in its support reads NaN: a dry wall, p = 0
       for (double& v : dry0)
         if (!std::isfinite(v)) v = 0;
       const std::vector<double> filtered = trailing_mean(t, dry0, pm.filter);
       double sum = 0, peak = 0;
-      for (std::size_t i = 0; i < td.size(); ++i) {
-        const double time = td[i] / pm.time_scale, p_exp = pd[i] * pm.scale;
+      for (std::size_t i = 0; i < d.t.size(); ++i) {
+        const double time = d.t[i], p_exp = d.value[i] * pm.scale;
         const double p_sph = interp(t, filtered, time);
         if (!in_range(time) || !std::isfinite(p_sph) || !std::isfinite(p_exp)) continue;
         sum += (p_sph - p_exp) * (p_sph - p_exp);

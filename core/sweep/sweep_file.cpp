@@ -416,28 +416,32 @@ SweepFile load_sweep_text(const std::string& text, const fs::path& file, const R
 
   if (const YAML::Node m = root["metrics"]; m && rd.is_map(m, "metrics")) {
     rd.only(m, "metrics", {"front", "pressure", "probe", "noise_window", "t_min", "t_max"});
+    // The keys every data set has: data (required), t_column, value_column, time_scale.
+    auto data_columns = [&](const YAML::Node& n, const std::string& path, DataColumns& d) {
+      if (!n["data"]) rd.fail(n, path + ".data", "required: the data file (CSV)");
+      d.file = path_of(n["data"], path + ".data");
+      d.t_column = rd.string(n["t_column"], path + ".t_column", d.t_column);
+      d.value_column = rd.string(n["value_column"], path + ".value_column", d.value_column);
+      d.time_scale = rd.number(n["time_scale"], path + ".time_scale", 1, true);
+    };
+    const std::vector<std::string> data_keys = {"data", "t_column", "value_column", "time_scale"};
+    auto with_data = [&](std::vector<std::string> own) {
+      own.insert(own.begin(), data_keys.begin(), data_keys.end());
+      return own;
+    };
     if (const YAML::Node f = m["front"]; f && rd.is_map(f, "metrics.front")) {
-      rd.only(f, "metrics.front",
-              {"data", "t_column", "value_column", "time_scale", "length", "origin", "series_column"});
+      rd.only(f, "metrics.front", with_data({"length", "origin", "series_column"}));
       FrontMetric fm;
-      if (!f["data"]) rd.fail(f, "metrics.front.data", "required: the data file (CSV)");
-      fm.data = path_of(f["data"], "metrics.front.data");
-      fm.t_column = rd.string(f["t_column"], "metrics.front.t_column", fm.t_column);
-      fm.value_column = rd.string(f["value_column"], "metrics.front.value_column", fm.value_column);
-      fm.time_scale = rd.number(f["time_scale"], "metrics.front.time_scale", 1, true);
+      data_columns(f, "metrics.front", fm.data);
       fm.length = rd.number(f["length"], "metrics.front.length", 1, true);
       fm.origin = rd.number(f["origin"], "metrics.front.origin", 0);
       fm.series_column = rd.string(f["series_column"], "metrics.front.series_column", fm.series_column);
       sw.metrics.front = fm;
     }
     if (const YAML::Node p = m["pressure"]; p && rd.is_map(p, "metrics.pressure")) {
-      rd.only(p, "metrics.pressure", {"data", "t_column", "value_column", "time_scale", "scale", "filter"});
+      rd.only(p, "metrics.pressure", with_data({"scale", "filter"}));
       PressureMetric pm;
-      if (!p["data"]) rd.fail(p, "metrics.pressure.data", "required: the data file (CSV)");
-      pm.data = path_of(p["data"], "metrics.pressure.data");
-      pm.t_column = rd.string(p["t_column"], "metrics.pressure.t_column", pm.t_column);
-      pm.value_column = rd.string(p["value_column"], "metrics.pressure.value_column", pm.value_column);
-      pm.time_scale = rd.number(p["time_scale"], "metrics.pressure.time_scale", 1, true);
+      data_columns(p, "metrics.pressure", pm.data);
       pm.scale = rd.number(p["scale"], "metrics.pressure.scale", 1, true);
       pm.filter = rd.number(p["filter"], "metrics.pressure.filter", pm.filter, true);
       sw.metrics.pressure = pm;

@@ -46,21 +46,25 @@ struct Combination {
   std::optional<Expect> expect;
 };
 
-// Front position against a data set: x_data = value * length (m from `origin`) at
-// t = t_data / time_scale (s).
+// Experimental data: a CSV file's time and value columns, its time t_data = t * time_scale.
+struct DataColumns {
+  std::filesystem::path file;
+  std::string t_column, value_column;
+  double time_scale = 1;  // 1/s
+};
+
+// Front position against a data set: x_data = value * length (m from `origin`).
 struct FrontMetric {
-  std::filesystem::path data;
-  std::string t_column = "T", value_column = "Z";
-  double time_scale = 1, length = 1, origin = 0;
+  DataColumns data{{}, "T", "Z"};
+  double length = 1, origin = 0;
   std::string series_column = "front_joined";
 };
 
-// Probe pressure against a data set: p_data = value * scale (Pa) at t = t_data / time_scale;
-// the simulated signal averaged over the past `filter` s, as a sensor does.
+// Probe pressure against a data set: p_data = value * scale (Pa); the simulated signal
+// averaged over the past `filter` s, as a sensor does.
 struct PressureMetric {
-  std::filesystem::path data;
-  std::string t_column = "tstar", value_column = "median";
-  double time_scale = 1, scale = 1;
+  DataColumns data{{}, "tstar", "median"};
+  double scale = 1;
   double filter = 1e-3;  // s
 };
 
