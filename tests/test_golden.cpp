@@ -1,18 +1,21 @@
 // Golden tests: per plugin, the derivatives of a small fixed particle configuration
-// against a stored reference, one driver for every plugin of the registry.
+// against a stored reference, one driver for every plugin of the registry, in 2D and 3D.
 //
-// The configuration (kScene below): a 12 x 8 block of fluid on a cubic lattice, dx =
-// 0.02 m, one dx above a two-row strip of dynamic boundary walls, gravity on; after
-// construction every fluid position is moved by up to 0.1 dx, the fluid gets a velocity
-// field (a shear and a rotation plus noise), fluid and wall densities change by up to
-// +-0.5%. The noise comes from splitmix64 of the particle id (written here, so the same on
-// every standard library), so the state does not depend on the particles' order.
+// The configuration (Setup<D>::scene() below): in 2D a 12 x 8 block of fluid, in 3D a
+// 6 x 4 x 5 block (x, y, z), on a cubic lattice, dx = 0.02 m, one dx above a two-row strip
+// of dynamic boundary walls, gravity on; after construction every fluid position is moved
+// by up to 0.1 dx along every axis, the fluid gets a velocity field (a shear and a
+// rotation plus noise; in 3D all three components depend on the position), fluid and wall
+// densities change by up to +-0.5%. The noise comes from splitmix64 of the particle id
+// (written here, so the same on every standard library), so the state does not depend on
+// the particles' order.
 //
 // Cases, generated over the registry (a new plugin joins at once): for every slot and
 // every plugin in it, one case "slot.name", the other slots at the base scene's choices
 // (plugin parameters at their defaults, required ones from kRequired); plus kVariants,
 // parameters whose default leaves a term off. A case compares, particle by particle (by
-// id), with tests/golden/<case>.txt:
+// id), with tests/golden/<case>.txt (2D) or tests/golden/3d/<case>.txt (3D; the case is
+// named "3d/<case>"; a plugin the registry marks as not available in 3D has no 3D case):
 //   - slots of the right-hand side: fluid dv/dt, dr/dt, drho/dt (de/dt, dm/dt where they
 //     are evolved) and wall drho/dt after Simulation::evaluate_derivatives();
 //   - density filters (they act after a step, not in the right-hand side): fluid and
@@ -26,13 +29,16 @@
 //
 // The reference files are regenerated only on purpose, never by the plain test:
 //   SPH_GOLDEN_REGENERATE=1 ./build/tests/test_golden                       every case
-//   SPH_GOLDEN_REGENERATE=viscosity.artificial,eos.tait ./build/tests/test_golden
-// writes tests/golden/<case>.txt in the source tree (then review the diff and commit).
+//   SPH_GOLDEN_REGENERATE=2d ./build/tests/test_golden                      every 2D case
+//   SPH_GOLDEN_REGENERATE=3d ./build/tests/test_golden                      every 3D case
+//   SPH_GOLDEN_REGENERATE=viscosity.artificial,3d/eos.tait ./build/tests/test_golden
+// writes tests/golden/[3d/]<case>.txt in the source tree (then review the diff and commit).
 // Without it a missing reference file fails, with that command in the message.
 // See tests/golden/README.md.
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -59,21 +65,27 @@ namespace {
 const std::filesystem::path kGoldenDir = std::filesystem::path(SPH_SOURCE_DIR) / "tests" / "golden";
 constexpr double kRelTol = 1e-9;
 
-// The base scene: 12 x 8 fluid particles (x 0.06..0.28 m, z 0.02..0.16 m) above the
-// floor rows at z = 0 and -0.02 m; the tank's side walls (x <= 0, x >= 0.34 m, two
-// rows high) lie beyond the kernel support of the fluid. Every slot named explicitly.
-constexpr const char* kScene = R"(schema_version: 1
+// The base scenes, per dimension (Setup<D>): the scene, the fluid's particle count, the
+// velocity field, what the reference files' header calls the lattice, the case names'
+// prefix (the folder of the files under tests/golden/) and the column names per axis.
+template <int D>
+struct Setup;
+
+// The base scene of dimension `dim`: a cubic lattice, dx = 0.02 m, h = 1.3 dx, c0 = 15
+// m/s, the tank (floor strip) and one fluid block as given, every slot named explicitly.
+std::string base_scene(int dim, const std::string& gravity, const std::string& tank, const std::string& block) {
+  return fmt::format(R"(schema_version: 1
 name: golden
-dimension: 2
+dimension: {}
 dx: 0.02
 h_over_dx: 1.3
 lattice: cubic
-fluid: {rho0: 1000, c0: 15}
-gravity: [0, -9.81]
+fluid: {{rho0: 1000, c0: 15}}
+gravity: {}
 geometry:
-  tank: {min: [0.0, 0.0], max: [0.34, 0.02], layers: 2}
+  tank: {}
   fluid_blocks:
-    - {min: [0.06, 0.02], max: [0.28, 0.16]}
+    - {}
 physics:
   kernel: wendland
   eos: tait
@@ -88,8 +100,60 @@ physics:
 integrator: predictor_corrector
 time_step: variable
 end_time: 1.0
-output: {frames: false}
-)";
+output: {{frames: false}}
+)",
+                     dim, gravity, tank, block);
+}
+
+template <>
+struct Setup<2> {
+  // 12 x 8 fluid particles (x 0.06..0.28 m, z 0.02..0.16 m) above the floor rows at z = 0
+  // and -0.02 m; the tank's side walls (x <= 0, x >= 0.34 m, two rows high) lie beyond the
+  // kernel support of the fluid.
+  static std::string scene() {
+    return base_scene(2, "[0, -9.81]", "{min: [0.0, 0.0], max: [0.34, 0.02], layers: 2}",
+                      "{min: [0.06, 0.02], max: [0.28, 0.16]}");
+  }
+  static constexpr std::size_t fluid = 96;
+  static constexpr const char* lattice = "12 x 8";
+  static constexpr const char* prefix = "";
+  static constexpr std::array<const char*, 2> axes = {"x", "z"};
+  // Overrides making the block 4 x larger (the thread-count test).
+  static std::vector<std::string> larger() {
+    return {"geometry.tank.max=[0.74, 0.02]", "geometry.fluid_blocks[0].max=[0.68, 0.32]"};
+  }
+  // v = (0.5 (z - 0.09), -0.4 (x - 0.17)) / 0.1 + 0.05 noise (m/s).
+  static Vec<2> velocity(const Vec<2>& r, const Vec<2>& noise) {
+    return {5.0 * (r[1] - 0.09) + 0.05 * noise[0], -4.0 * (r[0] - 0.17) + 0.05 * noise[1]};
+  }
+};
+
+template <>
+struct Setup<3> {
+  // 6 x 4 x 5 fluid particles (x 0.06..0.16 m, y 0.06..0.12 m, z 0.02..0.10 m) above the
+  // floor rows at z = 0 and -0.02 m; the tank's side walls (x <= 0, x >= 0.22 m, y <= 0,
+  // y >= 0.18 m, two rows high) lie 0.058 m or more from the perturbed fluid, beyond the
+  // kernel support 2h = 0.052 m.
+  static std::string scene() {
+    return base_scene(3, "[0, 0, -9.81]", "{min: [0.0, 0.0, 0.0], max: [0.22, 0.18, 0.02], layers: 2}",
+                      "{min: [0.06, 0.06, 0.02], max: [0.16, 0.12, 0.10]}");
+  }
+  static constexpr std::size_t fluid = 120;
+  static constexpr const char* lattice = "6 x 4 x 5";
+  static constexpr const char* prefix = "3d/";
+  static constexpr std::array<const char*, 3> axes = {"x", "y", "z"};
+  // 12 x 10 x 8 fluid particles, 8 x as many.
+  static std::vector<std::string> larger() {
+    return {"geometry.tank.max=[0.34, 0.30, 0.02]", "geometry.fluid_blocks[0].max=[0.28, 0.24, 0.16]"};
+  }
+  // A shear and a rotation in every plane about the block's centre (0.11, 0.09, 0.06) m,
+  // plus 0.05 noise (m/s): every component depends on the other two coordinates.
+  static Vec<3> velocity(const Vec<3>& r, const Vec<3>& noise) {
+    const Vec<3> d = r - Vec<3>(0.11, 0.09, 0.06);
+    return {5.0 * d[2] - 2.0 * d[1] + 0.05 * noise[0], 3.0 * d[0] + 2.0 * d[2] + 0.05 * noise[1],
+            -4.0 * d[0] + 1.5 * d[1] + 0.05 * noise[2]};
+  }
+};
 
 // Slots with no golden case, and why.
 const std::map<std::string, std::string> kSkipped = {
@@ -123,32 +187,36 @@ Kind kind_of(const std::string& slot) {
 }
 
 struct Case {
-  std::string name;  // file stem: slot.name[.variant]
+  std::string name;  // file stem: [3d/]slot.name[.variant]
   std::string slot;
   std::vector<std::string> overrides;
   Kind kind = Kind::rhs;
 };
 
+template <int D>
 std::vector<Case> golden_cases() {
   const Registry& reg = builtin_registry();
+  const std::string prefix = Setup<D>::prefix;
   std::vector<Case> cases;
   for (const auto& slot : reg.slots()) {
     if (kSkipped.count(slot)) continue;
     for (const auto& name : reg.names(slot)) {
       const std::string key = slot + "." + name;
-      if (!reg.get(slot, name).supports(2)) {
-        MESSAGE(key << ": not available in 2D, no golden case");
+      if (!reg.get(slot, name).supports(D)) {
+        MESSAGE(key << ": not available in " << D << "D, no golden case");
         continue;
       }
       const auto req = kRequired.find(key);
       // The plugin, then what it needs of other slots.
-      cases.push_back(
-          {key, slot, reg.overrides_choosing(slot, name, req != kRequired.end() ? req->second : ""), kind_of(slot)});
+      cases.push_back({prefix + key, slot,
+                       reg.overrides_choosing(slot, name, req != kRequired.end() ? req->second : ""), kind_of(slot)});
     }
   }
   for (const auto& [name, value] : kVariants) {
     const std::string slot = name.substr(0, name.find('.'));
-    cases.push_back({name, slot, {slot_key(slot) + "=" + value}, kind_of(slot)});
+    if (!reg.get(slot, name.substr(slot.size() + 1, name.find('.', slot.size() + 1) - slot.size() - 1)).supports(D))
+      continue;  // its plugin has no case in this dimension either (reported above)
+    cases.push_back({prefix + name, slot, {slot_key(slot) + "=" + value}, kind_of(slot)});
   }
   return cases;
 }
@@ -168,19 +236,23 @@ double noise(std::uint32_t id, std::uint64_t k) {
   return 2.0 * static_cast<double>(bits) * 0x1p-53 - 1.0;
 }
 
-// Positions +-0.1 dx, velocity v = (0.5 (z - 0.09), -0.4 (x - 0.17)) / 0.1 + 0.05 noise
-// (m/s), density x (1 +- 0.005); walls keep their place and rest, densities perturbed.
-void perturb(State<2>& s) {
-  ParticleSet<2>& f = s.fluid;
+// Positions +-0.1 dx along every axis (noise streams 0..D-1), velocity Setup<D>::velocity
+// at the moved position (streams D..2D-1), density x (1 +- 0.005) (stream 2D); walls keep
+// their place and rest, densities perturbed.
+template <int D>
+void perturb(State<D>& s) {
+  ParticleSet<D>& f = s.fluid;
   for (std::size_t i = 0; i < f.size(); ++i) {
     const std::uint32_t id = f.id[i];
-    f.r[i][0] += 0.1 * s.dx * noise(id, 0);
-    f.r[i][1] += 0.1 * s.dx * noise(id, 1);
-    f.v[i][0] = 5.0 * (f.r[i][1] - 0.09) + 0.05 * noise(id, 2);
-    f.v[i][1] = -4.0 * (f.r[i][0] - 0.17) + 0.05 * noise(id, 3);
-    f.rho[i] *= 1.0 + 0.005 * noise(id, 4);
+    Vec<D> nv;
+    for (int d = 0; d < D; ++d) {
+      f.r[i][d] += 0.1 * s.dx * noise(id, d);
+      nv[d] = noise(id, D + d);
+    }
+    f.v[i] = Setup<D>::velocity(f.r[i], nv);
+    f.rho[i] *= 1.0 + 0.005 * noise(id, 2 * D);
   }
-  for (std::size_t i = 0; i < s.walls.size(); ++i) s.walls.rho[i] *= 1.0 + 0.005 * noise(s.walls.id[i], 4);
+  for (std::size_t i = 0; i < s.walls.size(); ++i) s.walls.rho[i] *= 1.0 + 0.005 * noise(s.walls.id[i], 2 * D);
 }
 
 // ---- what a case compares -------------------------------------------------------------
@@ -202,13 +274,22 @@ struct Table {
 // With the thermal energy on, the fluid table also holds de/dt; with summation density,
 // the density itself (what the right-hand side was computed with); with evolving masses
 // (the conservative Riemann scheme), dm/dt.
+// Vector columns "name_x", ("name_y",) "name_z".
+template <int D>
+std::vector<std::string> vector_columns(const std::string& name) {
+  std::vector<std::string> c;
+  for (const char* axis : Setup<D>::axes) c.push_back(name + "_" + axis);
+  return c;
+}
+
+template <int D>
 std::vector<Table> layout(Kind kind, bool thermal, bool summation, bool masses) {
   if (kind == Kind::filter) return {{"fluid", {"rho"}, {{"rho", 0, 1}}, {}}, {"wall", {"rho"}, {{"rho", 0, 1}}, {}}};
-  if (kind == Kind::shift) return {{"fluid", {"shift_x", "shift_z"}, {{"shift", 0, 2}}, {}}};
-  std::vector<Table> t = {{"fluid",
-                           {"dvdt_x", "dvdt_z", "drdt_x", "drdt_z", "drhodt"},
-                           {{"dvdt", 0, 2}, {"drdt", 2, 2}, {"drhodt", 4, 1}},
-                           {}},
+  if (kind == Kind::shift) return {{"fluid", vector_columns<D>("shift"), {{"shift", 0, D}}, {}}};
+  std::vector<std::string> fluid = vector_columns<D>("dvdt");
+  for (const auto& c : vector_columns<D>("drdt")) fluid.push_back(c);
+  fluid.push_back("drhodt");
+  std::vector<Table> t = {{"fluid", fluid, {{"dvdt", 0, D}, {"drdt", D, D}, {"drhodt", 2 * D, 1}}, {}},
                           {"wall", {"drhodt"}, {{"drhodt", 0, 1}}, {}}};
   for (const auto& [on, name] : {std::pair{thermal, "dedt"}, std::pair{summation, "rho"}, std::pair{masses, "dmdt"}})
     if (on) {
@@ -219,17 +300,18 @@ std::vector<Table> layout(Kind kind, bool thermal, bool summation, bool masses) 
 }
 
 // `before`: the fluid positions by id before a shift (Kind::shift only).
-std::vector<Table> tables_of(const State<2>& s, Kind kind, bool summation,
-                             const std::map<std::uint32_t, Vec<2>>& before = {}) {
-  const bool masses = s.dmdt_field != State<2>::kNoField;
-  std::vector<Table> t = layout(kind, s.thermal(), summation, masses);
-  const ParticleSet<2>& f = s.fluid;
-  const ParticleSet<2>& w = s.walls;
+template <int D>
+std::vector<Table> tables_of(const State<D>& s, Kind kind, bool summation,
+                             const std::map<std::uint32_t, Vec<D>>& before = {}) {
+  const bool masses = s.dmdt_field != State<D>::kNoField;
+  std::vector<Table> t = layout<D>(kind, s.thermal(), summation, masses);
+  const ParticleSet<D>& f = s.fluid;
+  const ParticleSet<D>& w = s.walls;
   const bool filter = kind == Kind::filter;
   if (kind == Kind::shift) {
     for (std::size_t i = 0; i < f.size(); ++i) {
-      const Vec<2> d = f.r[i] - before.at(f.id[i]);
-      t[0].rows[f.id[i]] = {d[0], d[1]};
+      const Vec<D> d = f.r[i] - before.at(f.id[i]);
+      t[0].rows[f.id[i]] = std::vector<double>(d.data(), d.data() + D);
     }
     return t;
   }
@@ -238,7 +320,9 @@ std::vector<Table> tables_of(const State<2>& s, Kind kind, bool summation,
       t[0].rows[f.id[i]] = {f.rho[i]};
       continue;
     }
-    std::vector<double> row{f.dvdt[i][0], f.dvdt[i][1], f.drdt[i][0], f.drdt[i][1], f.drhodt[i]};
+    std::vector<double> row(f.dvdt[i].data(), f.dvdt[i].data() + D);
+    row.insert(row.end(), f.drdt[i].data(), f.drdt[i].data() + D);
+    row.push_back(f.drhodt[i]);
     if (s.thermal()) row.push_back(f.extra[s.dedt_field][i]);
     if (summation) row.push_back(f.rho[i]);
     if (masses) row.push_back(f.extra[s.dmdt_field][i]);
@@ -249,11 +333,13 @@ std::vector<Table> tables_of(const State<2>& s, Kind kind, bool summation,
 }
 
 // Builds the case's simulation, perturbs it and computes what the case compares.
+template <int D>
 std::vector<Table> compute(const Case& c) {
-  const Scene scene = load_scene_text(kScene, "test_golden.cpp:kScene", c.overrides);
-  Simulation<2> sim(scene);
+  const Scene scene =
+      load_scene_text(Setup<D>::scene(), fmt::format("test_golden.cpp:Setup<{}>::scene", D), c.overrides);
+  Simulation<D> sim(scene);
   perturb(sim.state());
-  std::map<std::uint32_t, Vec<2>> before;
+  std::map<std::uint32_t, Vec<D>> before;
   for (std::size_t i = 0; i < sim.state().fluid.size(); ++i) before[sim.state().fluid.id[i]] = sim.state().fluid.r[i];
   if (c.kind == Kind::filter)
     sim.apply_density_filter();
@@ -270,6 +356,11 @@ std::filesystem::path file_of(const std::string& name) {
   return kGoldenDir / (name + ".txt");
 }
 
+// "3d/" of a 3D case's name, "" for a 2D one.
+bool is_3d(const std::string& name) {
+  return name.rfind(Setup<3>::prefix, 0) == 0;
+}
+
 std::string regenerate_hint(const std::string& name) {
   return fmt::format(
       "to (re)make it on purpose: SPH_GOLDEN_REGENERATE={} ./build/tests/test_golden, review the "
@@ -278,27 +369,31 @@ std::string regenerate_hint(const std::string& name) {
 }
 
 // Whether the environment asks for `name` to be rewritten: SPH_GOLDEN_REGENERATE=1 (or
-// all) for every case, else a comma-separated list of case names.
+// all) for every case, 2d or 3d for every case of that dimension, else a comma-separated
+// list of case names (a 3D case's with its "3d/").
 bool regenerate(const std::string& name) {
   const char* env = std::getenv("SPH_GOLDEN_REGENERATE");
   if (!env || !*env) return false;
   const std::string v = env;
   if (v == "1" || v == "all") return true;
+  if (v == "2d" || v == "3d") return is_3d(name) == (v == "3d");
   std::stringstream ss(v);
   for (std::string item; std::getline(ss, item, ',');)
     if (item == name) return true;
   return false;
 }
 
+template <int D>
 void write_reference(const Case& c, const std::vector<Table>& tables) {
-  std::filesystem::create_directories(kGoldenDir);
+  std::filesystem::create_directories(file_of(c.name).parent_path());
   std::ofstream out(file_of(c.name));
   REQUIRE_MESSAGE(out.good(), "cannot write " << file_of(c.name));
   out << "# Golden reference of tests/test_golden.cpp, case " << c.name << " ("
       << (c.kind == Kind::filter  ? "densities after one application of the filter"
           : c.kind == Kind::shift ? "fluid displacements after one application of the shifting"
                                   : "derivatives of the right-hand side")
-      << ")\n# of the perturbed 12 x 8 lattice above a wall strip (kScene and perturb() in the test), with";
+      << ")\n# of the perturbed " << Setup<D>::lattice << " lattice above a wall strip (Setup<" << D
+      << ">::scene() and perturb() in the test), with";
   for (const auto& o : c.overrides) out << " " << o;
   out << ",\n# the other slots at the base scene's choices. Made on purpose with SPH_GOLDEN_REGENERATE=" << c.name
       << " at commit " << io::git_commit()
@@ -393,10 +488,10 @@ bool same_bits(const std::vector<Table>& a, const std::vector<Table>& b) {
   return true;
 }
 
-}  // namespace
-
-TEST_CASE("golden: every plugin's derivatives match its reference file") {
-  const std::vector<Case> cases = golden_cases();
+// Every case of dimension D against its reference file.
+template <int D>
+void check_every_case() {
+  const std::vector<Case> cases = golden_cases<D>();
   for (const auto& [slot, why] : kSkipped) MESSAGE("slot " << slot << " has no golden case: " << why);
   std::set<std::string> names;
   std::size_t written = 0, passed = 0;
@@ -405,7 +500,7 @@ TEST_CASE("golden: every plugin's derivatives match its reference file") {
     names.insert(c.name);
     std::vector<Table> got;
     try {
-      got = compute(c);
+      got = compute<D>(c);
     } catch (const SceneError& e) {
       FAIL_CHECK("the scene does not build: " << e.what()
                                               << "\n(a plugin with required parameters needs them in kRequired)");
@@ -415,7 +510,7 @@ TEST_CASE("golden: every plugin's derivatives match its reference file") {
       continue;
     }
     if (regenerate(c.name)) {
-      write_reference(c, got);
+      write_reference<D>(c, got);
       MESSAGE("wrote " << file_of(c.name).string());
       ++written;
       continue;
@@ -434,32 +529,39 @@ TEST_CASE("golden: every plugin's derivatives match its reference file") {
     else
       ++passed;
   }
-  MESSAGE(cases.size() << " golden cases: " << passed << " match, " << written << " written");
+  MESSAGE(cases.size() << " " << D << "D golden cases: " << passed << " match, " << written << " written");
   CHECK(cases.size() > kVariants.size());
   // Files without a case (a renamed or removed plugin): reported, not failed.
-  if (std::filesystem::is_directory(kGoldenDir))
-    for (const auto& e : std::filesystem::directory_iterator(kGoldenDir))
-      if (e.path().extension() == ".txt" && !names.count(e.path().stem().string()))
+  const std::filesystem::path dir = file_of(std::string(Setup<D>::prefix) + "x").parent_path();
+  if (std::filesystem::is_directory(dir))
+    for (const auto& e : std::filesystem::directory_iterator(dir))
+      if (e.path().extension() == ".txt" && !names.count(Setup<D>::prefix + e.path().stem().string()))
         MESSAGE("stale reference file without a case: " << e.path().string());
 }
 
-TEST_CASE("golden: the scene is the one the reference files describe") {
-  const Scene scene = load_scene_text(kScene, "test_golden.cpp:kScene");
-  Simulation<2> sim(scene);
-  CHECK(sim.state().fluid.size() == 96);
+// The scene builds the particles the reference files' header describes, and the floor
+// strip feels the fluid: at least `footprint` wall particles have a non-zero density rate
+// (2D: 20, more than the 12 right under the block; 3D: the 6 x 4 of its top row right
+// under the block, one dx below the lowest fluid row, well inside the support 2h = 2.6 dx).
+template <int D>
+void check_scene(std::size_t footprint) {
+  const Scene scene = load_scene_text(Setup<D>::scene(), "test_golden.cpp:Setup::scene");
+  Simulation<D> sim(scene);
+  CHECK(sim.state().fluid.size() == Setup<D>::fluid);
   CHECK(sim.state().walls.size() > 0);
-  const std::vector<Table> a = compute({"base", "", {}, Kind::rhs});
+  const std::vector<Table> a = compute<D>({"base", "", {}, Kind::rhs});
   std::size_t walls_touched = 0;
   for (const auto& [id, row] : a[1].rows) walls_touched += row[0] != 0.0 ? 1 : 0;
-  CHECK(walls_touched >= 20);  // the floor strip under the block feels the fluid
+  CHECK(walls_touched >= footprint);
 }
 
-TEST_CASE("golden: the state does not depend on the thread count") {
+// The state after a right-hand side, a filter and a shift is the same to the bit on one
+// thread and on two, for the golden block and a larger one.
+template <int D>
+void check_threads() {
   const int before = omp_get_max_threads();
-  // The golden block, and one 4 x larger (more than one dynamic chunk of the fluid pass).
-  const std::vector<std::string> larger = {"geometry.tank.max=[0.74, 0.02]",
-                                           "geometry.fluid_blocks[0].max=[0.68, 0.32]"};
-  for (const auto& extra : {std::vector<std::string>{}, larger})
+  // The golden block, and a larger one (more than one dynamic chunk of the fluid pass).
+  for (const auto& extra : {std::vector<std::string>{}, Setup<D>::larger()})
     for (const Kind kind : {Kind::rhs, Kind::filter, Kind::shift}) {
       std::vector<std::string> sets = extra;
       if (kind == Kind::filter) sets.push_back("physics.density_filter={type: mls}");
@@ -470,11 +572,37 @@ TEST_CASE("golden: the state does not depend on the thread count") {
       CAPTURE(extra.size());
       CAPTURE(static_cast<int>(kind));
       omp_set_num_threads(1);
-      const std::vector<Table> one = compute(c);
+      const std::vector<Table> one = compute<D>(c);
       omp_set_num_threads(2);
-      const std::vector<Table> two = compute(c);
-      CHECK(one[0].rows.size() >= 96);
+      const std::vector<Table> two = compute<D>(c);
+      CHECK(one[0].rows.size() >= Setup<D>::fluid);
       CHECK(same_bits(one, two));
     }
   omp_set_num_threads(before);
+}
+
+}  // namespace
+
+TEST_CASE("golden: every plugin's derivatives match its reference file") {
+  check_every_case<2>();
+}
+
+TEST_CASE("golden 3D: every plugin's derivatives match its reference file") {
+  check_every_case<3>();
+}
+
+TEST_CASE("golden: the scene is the one the reference files describe") {
+  check_scene<2>(20);
+}
+
+TEST_CASE("golden 3D: the scene is the one the reference files describe") {
+  check_scene<3>(24);
+}
+
+TEST_CASE("golden: the state does not depend on the thread count") {
+  check_threads<2>();
+}
+
+TEST_CASE("golden 3D: the state does not depend on the thread count") {
+  check_threads<3>();
 }
