@@ -1,0 +1,44 @@
+#pragma once
+// Helpers of the tests that build a State by hand (tests/test_pair_terms.cpp,
+// test_density_corrections.cpp, test_kernel_correction.cpp) and run in 2D and 3D:
+// - D2, D3: the dimensions as types for TEST_CASE_TEMPLATE (shown as "<D2>", "<D3>");
+// - sort_and_list: the particles sorted into a cell grid and the fluid-fluid and
+//   fluid-wall neighbour lists built, as the simulation does before a right-hand side.
+#include <type_traits>
+
+#include <doctest/doctest.h>
+
+#include "core/neighbours/neighbour_list.hpp"
+#include "core/sim/state.hpp"
+
+using D2 = std::integral_constant<int, 2>;
+using D3 = std::integral_constant<int, 3>;
+TYPE_TO_STRING(D2);
+TYPE_TO_STRING(D3);
+
+namespace sph::test {
+
+// Grid cells of size `support` over [lo, hi]; lists of the neighbours within `support`.
+template <int D>
+void sort_and_list(State<D>& s, double support, const std::type_identity_t<Vec<D>>& lo,
+                   const std::type_identity_t<Vec<D>>& hi) {
+  s.grid.cover(lo, hi, support);
+  s.fluid.gather(s.grid.sort(s.fluid.r, s.fluid_cells));
+  s.walls.gather(s.grid.sort(s.walls.r, s.wall_cells));
+  build_neighbour_list(s.grid, s.fluid.r, s.fluid.size(), s.fluid.r, s.fluid_cells, support, s.fluid_fluid);
+  build_neighbour_list(s.grid, s.fluid.r, s.fluid.size(), s.walls.r, s.wall_cells, support, s.fluid_walls);
+}
+
+// The same over the bounding box of the fluid and wall particles.
+template <int D>
+void sort_and_list(State<D>& s, double support) {
+  Vec<D> lo = Vec<D>::Constant(1e9), hi = Vec<D>::Constant(-1e9);
+  for (const auto* set : {&s.fluid, &s.walls})
+    for (const auto& x : set->r) {
+      lo = lo.cwiseMin(x);
+      hi = hi.cwiseMax(x);
+    }
+  sort_and_list(s, support, lo, hi);
+}
+
+}  // namespace sph::test
