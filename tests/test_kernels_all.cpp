@@ -44,16 +44,6 @@ double integrate(F&& f, double a, double b, int panels) {
   return sum;
 }
 
-// Calls f(kernel) for every alternative of Kernel<D>, built with smoothing length h.
-template <int D, class F, std::size_t... I>
-void each_kernel_impl(double h, F&& f, std::index_sequence<I...>) {
-  (f(std::variant_alternative_t<I, Kernel<D>>(h)), ...);
-}
-template <int D, class F>
-void each_kernel(double h, F&& f) {
-  each_kernel_impl<D>(h, f, std::make_index_sequence<std::variant_size_v<Kernel<D>>>{});
-}
-
 template <int D>
 std::vector<Vec<D>> lattice(int half, double dx) {
   std::vector<Vec<D>> pts;

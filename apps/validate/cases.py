@@ -44,6 +44,7 @@ KO_L = 0.146  # m, Koshizuka & Oka's column width
 KO_RESOLUTIONS = [25, 50, 100]  # L / dx; 50 is the scene's
 
 GATE_RUNS = ["lobovsky_h300", "lobovsky_h300_gate", "lobovsky_h300_gate_slow"]  # --section gate
+SPHERIC_RUNS = ["spheric_test2"]  # --section spheric
 
 RUNS = [
     Run("martin_moyce_2to1", "configs/martin_moyce_2to1.yaml", about="M&M 2:1, a/dx = 40"),
@@ -67,6 +68,8 @@ RUNS = [
     Run("lobovsky_h300_gate_slow", "configs/lobovsky_h300_gate.yaml",
         ["geometry.solids[0].motion.velocity=[0,0.75]", "geometry.solids[0].motion.stop=0.6"],
         about="Lobovsky H = 300 mm, gate lifted at 0.75 m/s"),
+    # SPHERIC test 2, the 3D dam break against a box (issue 10), at the scene's dx = 0.02 m.
+    Run("spheric_test2", "configs/spheric_test2.yaml", about="SPHERIC test 2 (3D), dx = 0.02 m"),
     Run("box_mls", "configs/dambreak_box.yaml", _box, about="thesis case 1: MLS every 30 steps, alpha = 0.3"),
     Run("box_shepard", "configs/dambreak_box.yaml", _box + ["physics.density_filter.type=shepard"],
         about="thesis case 1: Shepard every 30 steps, alpha = 0.3"),

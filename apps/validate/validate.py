@@ -356,6 +356,149 @@ def gate(args, md):
     ]
 
 
+SPHERIC_HEADING = "## SPHERIC test 2 (Kleefsman et al. 2005): the 3D dam break against a box"
+SPHERIC_WET = 0.01  # m: a gauge is wet from the first time it reads this (half a particle layer at dx = 0.02 m)
+SPHERIC_FILTER = 0.005  # s: moving average applied alike to measured and computed pressures
+
+
+def spheric_picture(args, run, t, box):
+    """A 3D view of the fluid particles at the frame nearest t, coloured by speed."""
+    from mpl_toolkits.mplot3d.art3d import Line3DCollection  # noqa: F401 (registers the 3d projection)
+    t_f, path = frame_near(os.path.join(args.results, run), t)
+    f = read_vtu(path)
+    fluid = f["kind"] == 0
+    x, v = f["Points"][fluid], np.linalg.norm(f["velocity"][fluid], axis=1)
+    fig = plt.figure(figsize=(11, 5))
+    ax = fig.add_subplot(projection="3d")
+    sc = ax.scatter(x[:, 0], x[:, 1], x[:, 2], c=v, s=0.4, cmap="viridis", vmin=0, vmax=4, depthshade=False,
+                    linewidths=0)
+    (x0, y0, z0), (x1, y1, z1) = box
+    edges = [((x0, y0, z0), (x1, y0, z0)), ((x0, y1, z0), (x1, y1, z0)), ((x0, y0, z1), (x1, y0, z1)),
+             ((x0, y1, z1), (x1, y1, z1)), ((x0, y0, z0), (x0, y1, z0)), ((x1, y0, z0), (x1, y1, z0)),
+             ((x0, y0, z1), (x0, y1, z1)), ((x1, y0, z1), (x1, y1, z1)), ((x0, y0, z0), (x0, y0, z1)),
+             ((x1, y0, z0), (x1, y0, z1)), ((x0, y1, z0), (x0, y1, z1)), ((x1, y1, z0), (x1, y1, z1))]
+    for a, b in edges:
+        ax.plot(*zip(a, b), color="C3", lw=1.2)
+    for (a, b) in [((0, 0, 0), (3.22, 0, 0)), ((0, 1, 0), (3.22, 1, 0)), ((0, 0, 0), (0, 1, 0)),
+                   ((3.22, 0, 0), (3.22, 1, 0)), ((0, 1, 0), (0, 1, 1)), ((0, 0, 0), (0, 0, 1))]:
+        ax.plot(*zip(a, b), color="0.5", lw=0.8)
+    ax.set_xlim(0, 3.22)
+    ax.set_ylim(0, 1)
+    ax.set_zlim(0, 1)
+    ax.set_box_aspect((3.22, 1, 1))
+    ax.view_init(elev=28, azim=-62)
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_zlabel("z (m)")
+    ax.set_title(f"t = {t_f:.2f} s: {len(x)} fluid particles, coloured by speed", fontsize=9)
+    fig.colorbar(sc, ax=ax, shrink=0.5, pad=0.1, label="|v| (m/s)")
+    return savefig(fig, args, f"spheric_t{t:.1f}.png".replace(".", "_", 1))
+
+
+def spheric(args, md):
+    """SPHERIC test 2: the four gauges and eight pressures against the measurements."""
+    run = "spheric_test2"
+    s, sm = series(args, run), summary(args, run)
+    with open(os.path.join(args.results, run, "scene.resolved.yaml")) as f:
+        dx = next(float(line.split(":")[1]) for line in f if line.startswith("dx:"))
+    d = ref(args, "spheric_test2_kleefsman_2005.csv")
+    t_end = float(s["t"][-1])
+    fig, axes = plt.subplots(2, 2, figsize=(12, 7))
+    arrivals, h_rows = {}, []
+    for k, ax in enumerate(axes.flat, start=1):
+        name = f"H{k}"
+        ax.plot(d["t_s"], d[f"{name}_m"], "k-", lw=0.6, label="measured")
+        ax.plot(s["t"], s[f"h_{name}"], "C3-", lw=1, label="SPH")
+        ax.set_xlim(0, min(6.0, t_end))
+        decorate(ax, "t (s)", "water level (m)", f"{name}")
+        if k < 4:
+            te, ts = first_time(d["t_s"], d[f"{name}_m"], SPHERIC_WET), first_time(s["t"], s[f"h_{name}"], SPHERIC_WET)
+            arrivals[name] = (te, ts, (ts - te) / te)
+    png_h = savefig(fig, args, "spheric_heights.png")
+    # H4: the level over the first 2 s, on the measured times.
+    early = (d["t_s"] <= min(2.0, t_end))
+    h4 = np.interp(d["t_s"][early], s["t"], s["h_H4"])
+    h4_err = (h4 - d["H4_m"][early]) / d["H4_m"][early]
+    h4_max, h4_rms = float(np.max(np.abs(h4_err))), float(np.sqrt(np.mean(h4_err ** 2)))
+    fig, axes = plt.subplots(2, 4, figsize=(15, 6), sharex=True)
+    p_rows, p1 = [], None
+    for k, ax in enumerate(axes.flat, start=1):
+        name = f"P{k}"
+        pe = moving_average(d["t_s"], d[f"{name}_Pa"], SPHERIC_FILTER)
+        ps_raw = np.nan_to_num(s[f"p_{name}"])
+        ps = moving_average(s["t"], ps_raw, SPHERIC_FILTER)
+        ax.plot(d["t_s"], pe, "k-", lw=0.6, label="measured")
+        ax.plot(s["t"], ps, "C3-", lw=0.9, label="SPH")
+        ax.set_xlim(0, min(6.0, t_end))
+        decorate(ax, "t (s)" if k > 4 else "", "p (Pa)" if k in (1, 5) else "", name, legend=7 if k == 1 else None)
+        # The first impact: the largest value in [0.3, 0.7) s (measured P1: 0.415 s), after
+        # the sensors' initial offsets.
+        we, ws = (d["t_s"] >= 0.3) & (d["t_s"] < 0.7), (s["t"] >= 0.3) & (s["t"] < 0.7)
+        ie, i_s = int(np.argmax(np.where(we, pe, -np.inf))), int(np.argmax(np.where(ws, ps, -np.inf)))
+        raw_e = float(np.max(np.where(we, d[f"{name}_Pa"], -np.inf)))
+        raw_s = float(np.max(np.where(ws, ps_raw, -np.inf)))
+        p_rows.append(f"| {name} | {d['t_s'][ie]:.3f} | {pe[ie]:.0f} | {s['t'][i_s]:.3f} | {ps[i_s]:.0f} "
+                      f"({100 * (ps[i_s] - pe[ie]) / pe[ie]:+.0f}%) | {raw_e:.0f} | {raw_s:.0f} |")
+        if k == 1:
+            p1 = (pe[ie], ps[i_s], (ps[i_s] - pe[ie]) / pe[ie], d["t_s"][ie], s["t"][i_s])
+    png_p = savefig(fig, args, "spheric_pressures.png")
+    pics = [spheric_picture(args, run, t, ((0.6645, 0.3, 0.0), (0.8245, 0.7, 0.16))) for t in (0.4, 1.0)]
+    arr_ok = all(abs(e) <= 0.05 for _, _, e in arrivals.values())
+    rows = [f"| arrival at {n} (level {SPHERIC_WET * 100:.0f} cm) within 5% | measured {te:.3f} s, SPH {ts:.3f} s "
+            f"({100 * e:+.1f}%) | {'yes' if abs(e) <= 0.05 else 'no'} |" for n, (te, ts, e) in arrivals.items()]
+    rows.append(f"| H4 level within 10% over the first 2 s | largest {100 * h4_max:.1f}%, rms {100 * h4_rms:.1f}% "
+                f"| {'yes' if h4_max <= 0.10 else 'no'} |")
+    rows.append(f"| first peak of P1 within 25% ({SPHERIC_FILTER * 1000:.0f} ms average on both) | measured "
+                f"{p1[0]:.0f} Pa at {p1[3]:.3f} s, SPH {p1[1]:.0f} Pa at {p1[4]:.3f} s ({100 * p1[2]:+.0f}%) | "
+                f"{'yes' if abs(p1[2]) <= 0.25 else 'no'} |")
+    rows.append(f"| runs in under 30 minutes on 2 cores | {sm['fluid_particles']:,} fluid + "
+                f"{sm['wall_particles']:,} wall particles, {sm['steps']} steps to {sm['t']:.2f} s in "
+                f"{sm['wall_seconds'] / 60:.1f} min on {sm['threads']} threads | "
+                f"{'yes' if sm['wall_seconds'] < 1800 and sm['threads'] <= 2 else 'no'} |")
+    md += [
+        SPHERIC_HEADING,
+        "",
+        "configs/spheric_test2.yaml: the MARIN dam break of Kleefsman et al. (2005), SPHERIC benchmark test 2 "
+        "(../shared/reference/spheric_test2_kleefsman_2005.csv, measured at 1 kHz; its header gives the "
+        "geometry): 0.55 m of water in the last 1.228 m of a 3.22 m x 1 m tank, released at once against a "
+        "0.161 m x 0.403 m x 0.161 m box. The scene's header says where each gauge and sensor stands and what "
+        f"the scene approximates. Resolution dx = {dx:g} m, the recommended scheme; "
+        f"{sm['fluid_particles']:,} fluid and "
+        f"{sm['wall_particles']:,} wall particles, {sm['steps']} steps to t = {sm['t']:.2f} s in "
+        f"{sm['wall_seconds'] / 60:.1f} minutes on {sm['threads']} threads "
+        f"({sm['particle_steps_per_second'] / 1e6:.2f} M particle-steps/s).",
+        "",
+        "Gauges (measurements.gauges) read the fluid volume per unit area on a vertical line through them, "
+        "smoothed over the kernel support across it (docs/scenes.md); a gauge is wet from the first time it "
+        f"reads {SPHERIC_WET * 100:.0f} cm, measured and computed alike. Pressures: the probes' Shepard "
+        f"interpolation h off the box's faces; both the measured and computed signals are averaged over "
+        f"{SPHERIC_FILTER * 1000:.0f} ms (the computed one carries the weakly compressible model's acoustic "
+        "noise, period about 2h/c0 = 1 ms, which a 1 kHz record aliases); the table also gives the raw peaks.",
+        "",
+        "| target | result | met |",
+        "|---|---|---|",
+    ] + rows + [
+        "",
+        f"![SPHERIC heights]({png_h})",
+        "",
+        f"![SPHERIC pressures]({png_p})",
+        "",
+        f"| sensor | measured first peak: t (s) | p (Pa), {SPHERIC_FILTER * 1000:.0f} ms | SPH: t (s) | p (Pa) | "
+        "measured raw peak (Pa) | SPH raw peak (Pa) |",
+        "|---|---|---|---|---|---|---|",
+    ] + p_rows + [
+        "",
+        "The flow at t = 0.4 s (the front hits the box) and 1.0 s (it has reached the far wall and runs back); "
+        "the frames are in the run's particles.pvd, which ParaView opens:",
+        "",
+        f"![SPHERIC t = 0.4 s]({pics[0]})",
+        "",
+        f"![SPHERIC t = 1.0 s]({pics[1]})",
+        "",
+    ]
+    return arr_ok
+
+
 def replace_section(path, heading, lines, before):
     """Writes `lines` in place of the section `heading` of the markdown file (up to the next
     '## '), or inserts it before the section `before` if it is not there yet."""
@@ -605,7 +748,7 @@ def main():
     p.add_argument("--docs", default=os.path.join(ROOT, "docs"))
     p.add_argument("--reference", default=os.path.join(ROOT, "..", "shared", "reference"))
     p.add_argument("--reuse", action="store_true", help="keep completed runs of the same scene and overrides")
-    p.add_argument("--section", choices=["gate"],
+    p.add_argument("--section", choices=["gate", "spheric"],
                    help="run only the runs of one section and rewrite only it in docs/validation.md")
     args = p.parse_args()
     args.results = os.path.abspath(args.results)
@@ -614,14 +757,16 @@ def main():
     os.makedirs(os.path.join(args.docs, "validation"), exist_ok=True)
     print(f"validate: runs into {args.results}", flush=True)
     start = time.time()
-    if args.section == "gate":
+    if args.section:  # one section: its runs, and only its text in docs/validation.md
+        runs, write, heading = {"gate": (cases.GATE_RUNS, gate, GATE_HEADING),
+                                "spheric": (cases.SPHERIC_RUNS, spheric, SPHERIC_HEADING)}[args.section]
         for run in cases.RUNS:
-            if run.name in cases.GATE_RUNS:
+            if run.name in runs:
                 run_case(run, args)
         md = []
-        gate(args, md)
-        replace_section(os.path.join(args.docs, "validation.md"), GATE_HEADING, md, "## The thesis' box case")
-        print(f"validate: rewrote the gate section of {os.path.join(args.docs, 'validation.md')}")
+        write(args, md)
+        replace_section(os.path.join(args.docs, "validation.md"), heading, md, "## The thesis' box case")
+        print(f"validate: rewrote the {args.section} section of {os.path.join(args.docs, 'validation.md')}")
         return
     for run in cases.RUNS:
         run_case(run, args)
@@ -651,6 +796,7 @@ def main():
     tables_ok, tables_n, tables_total = thesis_tables(args, md)
     lob = lobovsky(args, md)
     gate(args, md)
+    spheric(args, md)
     box(args, md)
     order = resolution(args, md)
     runs = ["| run | what | fluid particles | steps | wall time (s) | status |", "|---|---|---|---|---|---|"]

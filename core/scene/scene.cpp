@@ -233,6 +233,17 @@ std::vector<Field> scene_schema(int dim) {
                        Field::map("probe", "a pressure probe",
                                   {Field::string("name", "column name: letters, digits, _").req(),
                                    Field::vector("position", "where it samples", "m").req()})),
+           Field::list("gauges",
+                       "water-level gauges: the depth of fluid above a foot point, the fluid volume per unit "
+                       "area on the vertical line through it (kernel-smoothed over the support across it); "
+                       "series.csv column h_NAME, m",
+                       Field::map("gauge", "a water-level gauge",
+                                  {Field::string("name", "column name: letters, digits, _").req(),
+                                   Field::vector("position",
+                                                 "its foot: the level is measured from here up (on the floor: "
+                                                 "the floor's wall surface)",
+                                                 "m")
+                                       .req()})),
            Field::list("forces",
                        "total force of the fluid on the wall particles inside a box (pressure and viscous pair "
                        "terms); series.csv columns F_NAME_x, F_NAME_z (3D also _y), N (2D: N per m of width)",
@@ -290,6 +301,11 @@ void read_measurements(const YAML::Node& res, const YAML::Node& raw, const std::
     const YAML::Node p = res["probes"][i];
     m.probes.push_back({p["name"].as<std::string>(), vec3(p["position"])});
     check_name(m.probes.back().name, fmt::format("measurements.probes[{}].name", i), raw["probes"][i]);
+  }
+  for (std::size_t i = 0; i < size_of("gauges"); ++i) {
+    const YAML::Node g = res["gauges"][i];
+    m.gauges.push_back({g["name"].as<std::string>(), vec3(g["position"])});
+    check_name(m.gauges.back().name, fmt::format("measurements.gauges[{}].name", i), raw["gauges"][i]);
   }
   for (std::size_t i = 0; i < size_of("forces"); ++i) {
     const YAML::Node f = res["forces"][i];

@@ -32,6 +32,12 @@ struct Probe {
   std::string name;
   std::array<double, 3> position{0, 0, 0};  // m
 };
+// A water-level gauge: a vertical line up from its foot (on the floor, or any surface the
+// water stands on); it reads the depth of fluid above the foot (docs/scenes.md).
+struct Gauge {
+  std::string name;
+  std::array<double, 3> position{0, 0, 0};  // the foot, m
+};
 struct ForceRegion {
   std::string name;
   Box box;         // the wall particles inside it, m
@@ -42,6 +48,7 @@ struct MeasurementSpec {
   std::optional<double> front_gap;    // m; default: the kernel support
   std::optional<double> column_band;  // m from the back wall's surface; default: the kernel support
   std::vector<Probe> probes;
+  std::vector<Gauge> gauges;
   std::vector<ForceRegion> forces;
   std::vector<double> surface_times;  // s, ascending
 };

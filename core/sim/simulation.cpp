@@ -305,6 +305,7 @@ int run_dimension(const Scene& scene, const fs::path& dir, const RunOptions& opt
     series.open(dir / "series.csv");
     std::string extra_columns;  // the scene's probes and forces
     for (const Probe& p : spec.probes) extra_columns += ",p_" + p.name;
+    for (const Gauge& g : spec.gauges) extra_columns += ",h_" + g.name;
     for (const ForceRegion& r : spec.forces)
       extra_columns +=
           D == 2 ? fmt::format(",F_{0}_x,F_{0}_z", r.name) : fmt::format(",F_{0}_x,F_{0}_y,F_{0}_z", r.name);
@@ -316,7 +317,8 @@ int run_dimension(const Scene& scene, const fs::path& dir, const RunOptions& opt
     series.append(
         "# t: s; dt: s; energies: J (2D: per m of width); speeds: m/s; mach: max speed / c0; "
         "front, front_joined, column_height: m; "
-        "pressures (p_*): Pa; forces (F_*): N (2D: per m of width); floating bodies' centres (NAME_x, ...): m, "
+        "pressures (p_*): Pa; water levels (h_*): m; forces (F_*): N (2D: per m of width); floating bodies' centres "
+        "(NAME_x, ...): m, "
         "angles (NAME_angle, about y, +z towards +x): rad\n"
         "t,dt,step,kinetic_energy,potential_energy,thermal_energy,total_energy,max_speed,front,front_joined,"
         "column_height,mean_pressure_fluid,mean_pressure_all,max_density_deviation,mach,particles_out,dt_criterion" +
@@ -351,10 +353,11 @@ int run_dimension(const Scene& scene, const fs::path& dir, const RunOptions& opt
     if (healthy) {
       const auto samples = sim.sample();
       for (double p : samples.probe_p) row += fmt::format(",{:.6g}", p);
+      for (double h : samples.gauge_h) row += fmt::format(",{:.6g}", h);
       for (const auto& F : samples.force)
         for (int d = 0; d < D; ++d) row += fmt::format(",{:.6g}", F[static_cast<std::size_t>(d)]);
     } else {
-      for (std::size_t k = 0; k < spec.probes.size() + D * spec.forces.size(); ++k) row += ",nan";
+      for (std::size_t k = 0; k < spec.probes.size() + spec.gauges.size() + D * spec.forces.size(); ++k) row += ",nan";
     }
     for (const auto& b : s.floating) {
       for (int d = 0; d < D; ++d) row += fmt::format(",{:.9g}", b.pose.at[d]);

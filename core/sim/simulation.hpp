@@ -103,12 +103,13 @@ class Simulation final : private Stepper<D> {
   // The smallest distance between two particles (fluid-fluid or fluid-wall) in the current
   // neighbour lists, m; infinity with no pair. The run prints it before step 0.
   double min_spacing() const;
-  // The scene's pressure probes (Pa, NaN where no fluid is within the support) and wall
-  // forces (N; 2D: N per m of width), in the order the scene lists them. Rebuilds the
-  // neighbour lists when they no longer hold (as the next step would), so sampling does
-  // not change the run; nothing is done for a scene with neither.
+  // The scene's pressure probes (Pa, NaN where no fluid is within the support), water-level
+  // gauges (m) and wall forces (N; 2D: N per m of width), in the order the scene lists
+  // them. Rebuilds the neighbour lists when they no longer hold (as the next step would),
+  // so sampling does not change the run; nothing is done for a scene with none.
   struct Samples {
     std::vector<double> probe_p;
+    std::vector<double> gauge_h;  // water levels, m (core/measure/water_level.hpp)
     std::vector<std::array<double, 3>> force;
   };
   Samples sample();

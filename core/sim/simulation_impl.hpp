@@ -26,6 +26,7 @@
 #include "core/measure/free_surface.hpp"
 #include "core/measure/front.hpp"
 #include "core/measure/wall_force.hpp"
+#include "core/measure/water_level.hpp"
 #include "core/physics/energy_rate.hpp"
 #include "core/physics/rhs.hpp"
 
@@ -904,6 +905,13 @@ template <int D>
 typename Simulation<D>::Samples Simulation<D>::sample() {
   const MeasurementSpec& spec = scene_.measurements;
   Samples out;
+  if (spec.probes.empty() && spec.gauges.empty() && spec.forces.empty()) return out;
+  for (const Gauge& g : spec.gauges) {
+    Vec<D> foot;
+    for (int d = 0; d < D; ++d) foot[d] = g.position[static_cast<std::size_t>(d)];
+    out.gauge_h.push_back(
+        std::visit([&](const auto& k) { return water_level<D>(s_.fluid, s_.fluid_owned(), k, foot); }, model_.kernel));
+  }
   if (spec.probes.empty() && spec.forces.empty()) return out;
   sort_neighbours();
   for (const Probe& p : spec.probes) {

@@ -5,6 +5,7 @@
 // w(r) and grad_factor(r) must be branch-free (max() and selects of computed values, no
 // early return): the pair loops vectorise across neighbours only then (GCC 12 gives up
 // on a loop whose inlined callee returns early). The Gaussian's exp() stays scalar.
+#include <utility>
 #include <variant>
 
 #include "plugins/kernels/cubic_spline.hpp"
@@ -21,6 +22,17 @@ using Kernel = std::variant<WendlandQuintic<D>, CubicSplineKernel<D>, QuadraticK
 template <int D>
 double kernel_support(const Kernel<D>& k) {
   return std::visit([](const auto& kk) { return kk.support; }, k);
+}
+
+// Calls f(kernel) for every alternative of Kernel<D>, each built with smoothing length h
+// (m): tests and tools that must cover every kernel, a new one as soon as it joins.
+template <int D, class F, std::size_t... I>
+void each_kernel_impl(double h, F&& f, std::index_sequence<I...>) {
+  (f(std::variant_alternative_t<I, Kernel<D>>(h)), ...);
+}
+template <int D, class F>
+void each_kernel(double h, F&& f) {
+  each_kernel_impl<D>(h, f, std::make_index_sequence<std::variant_size_v<Kernel<D>>>{});
 }
 
 }  // namespace sph
