@@ -38,22 +38,6 @@ constexpr double volume() {
   return D == 2 ? kDx * kDx : kDx * kDx * kDx;
 }
 
-// The sites (i, j[, k]) of an n^D lattice, the first axis slowest (2D: i n + j).
-template <int D>
-std::vector<Vec<D>> sites(int n) {
-  int total = 1;
-  for (int d = 0; d < D; ++d) total *= n;
-  std::vector<Vec<D>> out(static_cast<std::size_t>(total));
-  for (int k = 0; k < total; ++k) {
-    int rest = k;
-    for (int d = D - 1; d >= 0; --d) {
-      out[static_cast<std::size_t>(k)][d] = rest % n;
-      rest /= n;
-    }
-  }
-  return out;
-}
-
 // A uniform velocity with every component non-zero.
 template <int D>
 Vec<D> drift() {
@@ -70,7 +54,7 @@ State<D> block(unsigned seed, bool uniform_velocity) {
   State<D> s;
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-0.2, 0.2), vel(-1.0, 1.0), mass(0.9, 1.1), rho(995, 1005);
-  for (const Vec<D>& site : sites<D>(D == 2 ? 25 : 9)) {
+  for (const Vec<D>& site : test::lattice_sites<D>(D == 2 ? 25 : 9)) {
     s.fluid.resize(s.fluid.size() + 1);
     const std::size_t k = s.fluid.size() - 1;
     for (int d = 0; d < D; ++d) s.fluid.r[k][d] = (site[d] + u(rng)) * kDx;
@@ -289,7 +273,7 @@ State<D> pressureless_block(unsigned seed) {
 template <int D>
 State<D> lattice(int n, double h, const std::function<Vec<D>(const Vec<D>&)>& u, int wall_rows = 0) {
   State<D> s;
-  for (const Vec<D>& site : sites<D>(n)) {
+  for (const Vec<D>& site : test::lattice_sites<D>(n)) {
     Vec<D> x = site * kDx;
     x[D - 1] += kDx;  // z > 0 everywhere
     ParticleSet<D>& set = x[D - 1] < (wall_rows + 0.5) * kDx ? s.walls : s.fluid;

@@ -2,9 +2,11 @@
 // Helpers of the tests that build a State by hand (tests/test_pair_terms.cpp,
 // test_density_corrections.cpp, test_kernel_correction.cpp) and run in 2D and 3D:
 // - D2, D3: the dimensions as types for TEST_CASE_TEMPLATE (shown as "<D2>", "<D3>");
+// - lattice_sites: the sites of an n^D lattice;
 // - sort_and_list: the particles sorted into a cell grid and the fluid-fluid and
 //   fluid-wall neighbour lists built, as the simulation does before a right-hand side.
 #include <type_traits>
+#include <vector>
 
 #include <doctest/doctest.h>
 
@@ -17,6 +19,22 @@ TYPE_TO_STRING(D2);
 TYPE_TO_STRING(D3);
 
 namespace sph::test {
+
+// The sites (i, j[, k]) of an n^D lattice, the first axis slowest (2D: site i n + j).
+template <int D>
+std::vector<Vec<D>> lattice_sites(int n) {
+  int total = 1;
+  for (int d = 0; d < D; ++d) total *= n;
+  std::vector<Vec<D>> out(static_cast<std::size_t>(total));
+  for (int k = 0; k < total; ++k) {
+    int rest = k;
+    for (int d = D - 1; d >= 0; --d) {
+      out[static_cast<std::size_t>(k)][d] = rest % n;
+      rest /= n;
+    }
+  }
+  return out;
+}
 
 // Grid cells of size `support` over [lo, hi]; lists of the neighbours within `support`.
 template <int D>
