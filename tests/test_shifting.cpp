@@ -1,10 +1,11 @@
 // Particle shifting (plugins/shifting/shifting.hpp, slot `shifting`):
-// - unit: on a square lattice block (21 x 21, no walls, no gravity, uniform velocity) an
-//   interior particle has grad C = 0 and is not shifted; the top row (div r below the
-//   threshold) is not shifted; a displaced interior particle is shifted by exactly
-//   -A h |v| dt grad C (checked against a brute-force sum over all particles) back toward
-//   its lattice site; a displaced particle in the second row (near the free surface) moves
-//   along the surface only;
+// - unit, in 2D and in 3D: on a square lattice block (21 x 21; 3D: 11 x 11 x 11, no walls,
+//   no gravity, uniform velocity) an interior particle has grad C = 0 and is not shifted,
+//   its div r is D to the lattice sum's error; the top row (div r below the threshold,
+//   1.5 in 2D, 2.75 in 3D) is not shifted; a displaced interior particle is shifted by
+//   exactly -A h |v| dt grad C (checked against a brute-force sum over all particles) back
+//   toward its lattice site; a large shift is scaled to the bound; a displaced particle in
+//   the second row (near the free surface) moves along the surface only;
 // - periodic halo: a doubly periodic lattice in uniform motion (every particle crosses the
 //   faces) is a lattice at every step, so nothing may be shifted and nothing is surface;
 // - the still tank (configs/still_tank.yaml at dx = 0.04 m, to 1 s) with shifting stays as still as without;
@@ -23,6 +24,7 @@
 #include "core/scene/scene.hpp"
 #include "core/sim/simulation.hpp"
 #include "plugins/shifting/shifting.hpp"
+#include "tests/test_state_setup.hpp"
 
 using namespace sph;
 
@@ -47,50 +49,64 @@ end_time: 1.0
 output: {frames: false}
 )";
 
-const FickianShifting<2>& fickian(const Simulation<2>& sim) {
-  const auto* p = dynamic_cast<const FickianShifting<2>*>(sim.model().shifting.get());
+// kBlock in 3D: a 0.2 m cube (11^3 particles), the same physics.
+std::string block_3d() {
+  return test::replaced(kBlock,
+                        {{"dimension: 2", "dimension: 3"},
+                         {"gravity: [0, 0]", "gravity: [0, 0, 0]"},
+                         {"{min: [-1, -1], max: [2, 2]}", "{min: [-1, -1, -1], max: [2, 2, 2]}"},
+                         {"{min: [0.0, 0.0], max: [0.4, 0.4]}", "{min: [0.0, 0.0, 0.0], max: [0.2, 0.2, 0.2]}"}});
+}
+
+template <int D>
+const FickianShifting<D>& fickian(const Simulation<D>& sim) {
+  const auto* p = dynamic_cast<const FickianShifting<D>*>(sim.model().shifting.get());
   REQUIRE(p != nullptr);
   return *p;
 }
 
-std::size_t index_of(const State<2>& s, std::uint32_t id) {
+template <int D>
+std::size_t index_of(const State<D>& s, std::uint32_t id) {
   for (std::size_t i = 0; i < s.fluid.size(); ++i)
     if (s.fluid.id[i] == id) return i;
   FAIL("no particle with id " << id);
   return 0;
 }
 
-std::uint32_t id_at(const State<2>& s, double x, double z) {
+template <int D>
+std::uint32_t id_at(const State<D>& s, const Vec<D>& x) {
   for (std::size_t i = 0; i < s.fluid.size(); ++i)
-    if ((s.fluid.r[i] - Vec<2>(x, z)).norm() < 1e-9) return s.fluid.id[i];
-  FAIL("no particle at " << x << ", " << z);
+    if ((s.fluid.r[i] - x).norm() < 1e-9) return s.fluid.id[i];
+  FAIL("no particle at " << x.transpose());
   return 0;
 }
 
 // The block with every particle moving at v, particle `moved` (if any) displaced by `by`;
 // returns the displacement each particle gets from one shift, by id.
-std::map<std::uint32_t, Vec<2>> shift_once(Simulation<2>& sim, const Vec<2>& v, std::int64_t moved, const Vec<2>& by) {
-  State<2>& s = sim.state();
+template <int D>
+std::map<std::uint32_t, Vec<D>> shift_once(Simulation<D>& sim, const Vec<D>& v, std::int64_t moved, const Vec<D>& by) {
+  State<D>& s = sim.state();
   for (std::size_t i = 0; i < s.fluid.size(); ++i) {
     s.fluid.v[i] = v;
     if (static_cast<std::int64_t>(s.fluid.id[i]) == moved) s.fluid.r[i] += by;
   }
-  std::map<std::uint32_t, Vec<2>> before;
+  std::map<std::uint32_t, Vec<D>> before;
   for (std::size_t i = 0; i < s.fluid.size(); ++i) before[s.fluid.id[i]] = s.fluid.r[i];
   sim.apply_shifting();
-  std::map<std::uint32_t, Vec<2>> d;
+  std::map<std::uint32_t, Vec<D>> d;
   for (std::size_t i = 0; i < s.fluid.size(); ++i) d[s.fluid.id[i]] = s.fluid.r[i] - before[s.fluid.id[i]];
   return d;
 }
 
 // grad C of particle i by brute force over all fluid particles (Lind's tensile weight).
-Vec<2> brute_grad_c(const Simulation<2>& sim, const Vec<2>& ri, double dp) {
-  const State<2>& s = sim.state();
+template <int D>
+Vec<D> brute_grad_c(const Simulation<D>& sim, const Vec<D>& ri, double dp) {
+  const State<D>& s = sim.state();
   return std::visit(
       [&](const auto& k) {
-        Vec<2> g = Vec<2>::Zero();
+        Vec<D> g = Vec<D>::Zero();
         for (std::size_t j = 0; j < s.fluid.size(); ++j) {
-          const Vec<2> dr = ri - s.fluid.r[j];
+          const Vec<D> dr = ri - s.fluid.r[j];
           const double r = dr.norm();
           if (r == 0.0 || r >= k.support) continue;
           const double fw = k.w(r) / k.w(dp);
@@ -103,86 +119,106 @@ Vec<2> brute_grad_c(const Simulation<2>& sim, const Vec<2>& ri, double dp) {
 
 }  // namespace
 
-TEST_CASE("shifting on a lattice: no shift where grad C = 0, a displaced particle goes back") {
-  const Scene scene = load_scene_text(kBlock, "test_shifting.cpp:kBlock");
-  const double dx = scene.dx;
-  const Vec<2> v(1.0, 0.5);
+TEST_CASE_TEMPLATE("shifting on a lattice: no shift where grad C = 0, a displaced particle goes back", T, D2, D3) {
+  constexpr int D = T::value;
+  const Scene scene = D == 2 ? load_scene_text(kBlock, "test_shifting.cpp:kBlock")
+                             : load_scene_text(block_3d(), "test_shifting.cpp:block_3d");
+  const double dx = scene.dx, side = D == 2 ? 0.4 : 0.2;  // the block's side, m
+  // Uniform velocity with every component non-zero; the block's centre; a displacement
+  // with every component non-zero (small: the bound does not act).
+  Vec<D> v, centre = Vec<D>::Constant(0.5 * side), small;
+  if constexpr (D == 2) {
+    v = Vec<D>(1.0, 0.5);
+    small = Vec<D>(0.03 * dx, 0.01 * dx);
+  } else {
+    v = Vec<D>(1.0, -0.3, 0.5);
+    small = Vec<D>(0.03 * dx, -0.02 * dx, 0.01 * dx);
+  }
   SUBCASE("the undisturbed lattice") {
-    Simulation<2> sim(scene);
-    const auto d = shift_once(sim, v, -1, Vec<2>::Zero());
-    const FickianShifting<2>& sh = fickian(sim);
-    const State<2>& s = sim.state();
+    Simulation<D> sim(scene);
+    const auto d = shift_once<D>(sim, v, -1, Vec<D>::Zero());
+    const FickianShifting<D>& sh = fickian(sim);
+    const State<D>& s = sim.state();
     double worst_interior = 0, div_min = 1e9, div_max = -1e9;
     for (std::size_t i = 0; i < s.fluid.size(); ++i) {
-      const Vec<2> x = s.fluid.r[i];
-      const bool interior = x.minCoeff() > 3 * dx - 1e-9 && x.maxCoeff() < 0.4 - 3 * dx + 1e-9;
+      const Vec<D> x = s.fluid.r[i];
+      const bool interior = x.minCoeff() > 3 * dx - 1e-9 && x.maxCoeff() < side - 3 * dx + 1e-9;
       if (!interior) continue;
       worst_interior = std::max(worst_interior, d.at(s.fluid.id[i]).norm());
       div_min = std::min(div_min, sh.div_r()[i]);
       div_max = std::max(div_max, sh.div_r()[i]);
       CHECK(sh.grad_c()[i].norm() * scene.h < 1e-12);
     }
-    MESSAGE("interior: largest shift " << worst_interior << " m, div r in [" << div_min << ", " << div_max << "]");
+    MESSAGE(D << "D interior: largest shift " << worst_interior << " m, div r in [" << div_min << ", " << div_max
+              << "]");
     CHECK(worst_interior < 1e-14 * dx);
-    CHECK(div_min > 1.9);  // D = 2 in the bulk, up to the lattice sum's error
-    CHECK(div_max < 2.1);
+    CHECK(div_min > 0.95 * D);  // D in the bulk, up to the lattice sum's error (5%)
+    CHECK(div_max < 1.05 * D);
     // The top row is on the free surface: not shifted at all.
-    for (std::size_t i = 0; i < s.fluid.size(); ++i)
-      if (s.fluid.r[i][1] > 0.4 - 1e-9 && s.fluid.r[i][0] > 0.1 && s.fluid.r[i][0] < 0.3) {
+    for (std::size_t i = 0; i < s.fluid.size(); ++i) {
+      const Vec<D> x = s.fluid.r[i];
+      if (x[D - 1] > side - 1e-9 && x.head(D - 1).minCoeff() > 0.25 * side && x.head(D - 1).maxCoeff() < 0.75 * side) {
         CHECK(sh.div_r()[i] < sh.threshold());
         CHECK(d.at(s.fluid.id[i]).norm() == 0.0);
       }
+    }
+    CHECK(sh.threshold() == (D == 2 ? 1.5 : 2.75));  // DualSPHysics' ShiftTFS
     CHECK(sh.stats().free_surface > 0);
     CHECK(sh.stats().shifted > 0);
   }
   SUBCASE("a displaced interior particle is shifted along -grad C, toward its site") {
-    Simulation<2> sim(scene);
-    const std::uint32_t id = id_at(sim.state(), 0.2, 0.2);
-    const Vec<2> by(0.03 * dx, 0.01 * dx);  // small enough that the bound does not act
+    Simulation<D> sim(scene);
+    const std::uint32_t id = id_at(sim.state(), centre);
+    const Vec<D> by = small;
     // The formula at the positions before the shift (the neighbours move too).
-    Simulation<2> ref(scene);
+    Simulation<D> ref(scene);
     ref.state().fluid.r[index_of(ref.state(), id)] += by;
-    const Vec<2> g = brute_grad_c(ref, ref.state().fluid.r[index_of(ref.state(), id)], scene.dx);
-    const Vec<2> expected = -2.0 * scene.h * v.norm() * sim.last_dt() * g;  // A = 2
+    const Vec<D> g = brute_grad_c(ref, ref.state().fluid.r[index_of(ref.state(), id)], scene.dx);
+    const Vec<D> expected = -2.0 * scene.h * v.norm() * sim.last_dt() * g;  // A = 2
     const auto d = shift_once(sim, v, id, by);
-    const Vec<2> got = d.at(id);
-    MESSAGE("displaced by " << by.transpose() << " m: shift " << got.transpose() << " m, formula "
-                            << expected.transpose() << " m");
+    const Vec<D> got = d.at(id);
+    MESSAGE(D << "D displaced by " << by.transpose() << " m: shift " << got.transpose() << " m, formula "
+              << expected.transpose() << " m");
     CHECK((got - expected).norm() < 1e-10 * expected.norm());
     CHECK(got.norm() > 0);
     CHECK(got.dot(by) / (got.norm() * by.norm()) < -0.9);  // back toward the site
     CHECK(got.norm() < by.norm());
   }
   SUBCASE("a large shift is scaled down to the bound, its direction kept") {
-    Simulation<2> sim(scene);
-    const std::uint32_t id = id_at(sim.state(), 0.2, 0.2);
-    const Vec<2> by(0.15 * dx, 0.05 * dx);
-    Simulation<2> ref(scene);
+    Simulation<D> sim(scene);
+    const std::uint32_t id = id_at(sim.state(), centre);
+    // Far enough that the unbounded shift passes the bound (REQUIRE below): in 3D the
+    // shift per displacement is about 0.6 of the 2D one, so twice as far.
+    const Vec<D> by = (D == 2 ? 5.0 : 10.0) * small;
+    Simulation<D> ref(scene);
     ref.state().fluid.r[index_of(ref.state(), id)] += by;
-    const Vec<2> g = brute_grad_c(ref, ref.state().fluid.r[index_of(ref.state(), id)], scene.dx);
-    const Vec<2> unbounded = -2.0 * scene.h * v.norm() * sim.last_dt() * g;
+    const Vec<D> g = brute_grad_c(ref, ref.state().fluid.r[index_of(ref.state(), id)], scene.dx);
+    const Vec<D> unbounded = -2.0 * scene.h * v.norm() * sim.last_dt() * g;
     const auto d = shift_once(sim, v, id, by);
-    const Vec<2> got = d.at(id);
+    const Vec<D> got = d.at(id);
     const double bound = std::min(0.1 * dx, sim.state().skin / 6.0);
-    MESSAGE("unbounded shift " << unbounded.norm() << " m, bound " << bound << " m, got " << got.norm() << " m");
+    MESSAGE(D << "D unbounded shift " << unbounded.norm() << " m, bound " << bound << " m, got " << got.norm() << " m");
     REQUIRE(unbounded.norm() > bound);
     CHECK(got.norm() == doctest::Approx(bound).epsilon(1e-12));
     CHECK(got.dot(unbounded) / (got.norm() * unbounded.norm()) == doctest::Approx(1.0).epsilon(1e-12));
     CHECK(fickian(sim).stats().capped > 0);
   }
   SUBCASE("near the free surface only the tangential part is kept") {
-    Simulation<2> sim(scene);
-    const std::uint32_t id = id_at(sim.state(), 0.2, 0.4 - dx);  // the second row
-    const Vec<2> by(0.03 * dx, 0.0);
+    Simulation<D> sim(scene);
+    Vec<D> second = centre;
+    second[D - 1] = side - dx;  // the second row
+    const std::uint32_t id = id_at(sim.state(), second);
+    Vec<D> by = Vec<D>::Zero();
+    by[0] = 0.03 * dx;
     const auto d = shift_once(sim, v, id, by);
-    const Vec<2> got = d.at(id);
-    const FickianShifting<2>& sh = fickian(sim);
+    const Vec<D> got = d.at(id);
+    const FickianShifting<D>& sh = fickian(sim);
     const std::size_t i = index_of(sim.state(), id);
-    MESSAGE("second row: div r " << sh.div_r()[i] << ", grad C " << sh.grad_c()[i].transpose() << " 1/m, shift "
-                                 << got.transpose() << " m");
+    MESSAGE(D << "D second row: div r " << sh.div_r()[i] << ", grad C " << sh.grad_c()[i].transpose() << " 1/m, shift "
+              << got.transpose() << " m");
     CHECK(sh.div_r()[i] >= sh.threshold());  // not on the surface itself
     CHECK(got[0] < 0);                       // back toward the site, along the surface
-    CHECK(std::abs(got[1]) < 0.05 * std::abs(got[0]));
+    CHECK(std::abs(got[D - 1]) < 0.05 * std::abs(got[0]));
     CHECK(sh.stats().near_surface > 0);
   }
 }

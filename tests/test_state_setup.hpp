@@ -4,8 +4,11 @@
 // - D2, D3: the dimensions as types for TEST_CASE_TEMPLATE (shown as "<D2>", "<D3>");
 // - lattice_sites: the sites of an n^D lattice;
 // - sort_and_list: the particles sorted into a cell grid and the fluid-fluid and
-//   fluid-wall neighbour lists built, as the simulation does before a right-hand side.
+//   fluid-wall neighbour lists built, as the simulation does before a right-hand side;
+// - replaced: a scene text with some of its pieces replaced (a 2D scene made 3D).
+#include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include <doctest/doctest.h>
@@ -57,6 +60,16 @@ void sort_and_list(State<D>& s, double support) {
       hi = hi.cwiseMax(x);
     }
   sort_and_list(s, support, lo, hi);
+}
+
+// `text` with each `from` (which must occur) replaced by its `to`, first occurrence only.
+inline std::string replaced(std::string text, const std::vector<std::pair<std::string, std::string>>& edits) {
+  for (const auto& [from, to] : edits) {
+    const std::size_t at = text.find(from);
+    REQUIRE_MESSAGE(at != std::string::npos, "no \"" << from << "\" in the scene text");
+    text.replace(at, from.size(), to);
+  }
+  return text;
 }
 
 }  // namespace sph::test
