@@ -92,6 +92,9 @@ endfunction()
 # fails if a run does not complete with no particle out, or its front error rises above the
 # committed one (configs/sweeps/ci_matrix.expected.csv).
 sph_sweep_test(test_ci_matrix ci_matrix matrix)
+# Every plugin in 3D (configs/sweeps/plugins_3d.yaml): each one at a time on the small 3D
+# dam break, which must complete with no particle out and keep its committed front error.
+sph_sweep_test(test_plugins_3d plugins_3d matrix)
 # Each failure cause triggered by a short run and reported with that cause, and the same
 # run with the cure completing (configs/sweeps/causes.yaml).
 sph_sweep_test(test_causes causes reliability)
