@@ -23,6 +23,9 @@
 //   - particle shifting (after a step too): each fluid particle's displacement after
 //     Simulation::apply_shifting() (with the first step's dt);
 //   - kSkipped slots (with the reason) have no case.
+// In 3D every case also runs on the mirror image of its state under x <-> y (with the
+// block and tank made square): the derivatives must be the mirror images of the
+// unmirrored ones, to the tolerance below (a y axis treated differently from x fails).
 // Tolerance: |value - reference| <= 1e-9 max |reference| over the field (all components,
 // all particles of the set): a reordering of floating-point sums passes, a change of the
 // physics fails.
@@ -48,6 +51,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <doctest/doctest.h>
@@ -332,22 +336,31 @@ std::vector<Table> tables_of(const State<D>& s, Kind kind, bool summation,
   return t;
 }
 
-// Builds the case's simulation, perturbs it and computes what the case compares.
+// What the case compares, computed from the simulation's current state.
 template <int D>
-std::vector<Table> compute(const Case& c) {
-  const Scene scene =
-      load_scene_text(Setup<D>::scene(), fmt::format("test_golden.cpp:Setup<{}>::scene", D), c.overrides);
-  Simulation<D> sim(scene);
-  perturb(sim.state());
+std::vector<Table> evaluate(Simulation<D>& sim, Kind kind) {
   std::map<std::uint32_t, Vec<D>> before;
   for (std::size_t i = 0; i < sim.state().fluid.size(); ++i) before[sim.state().fluid.id[i]] = sim.state().fluid.r[i];
-  if (c.kind == Kind::filter)
+  if (kind == Kind::filter)
     sim.apply_density_filter();
-  else if (c.kind == Kind::shift)
+  else if (kind == Kind::shift)
     sim.apply_shifting();
   else
     sim.evaluate_derivatives();
-  return tables_of(sim.state(), c.kind, sim.model().density->summation(), before);
+  return tables_of(sim.state(), kind, sim.model().density->summation(), before);
+}
+
+template <int D>
+Scene scene_of(const Case& c) {
+  return load_scene_text(Setup<D>::scene(), fmt::format("test_golden.cpp:Setup<{}>::scene", D), c.overrides);
+}
+
+// Builds the case's simulation, perturbs it and computes what the case compares.
+template <int D>
+std::vector<Table> compute(const Case& c) {
+  Simulation<D> sim(scene_of<D>(c));
+  perturb(sim.state());
+  return evaluate(sim, c.kind);
 }
 
 // ---- reference files ----------------------------------------------------------------
@@ -488,6 +501,70 @@ bool same_bits(const std::vector<Table>& a, const std::vector<Table>& b) {
   return true;
 }
 
+// ---- mirror symmetry (3D) -------------------------------------------------------------
+
+// The mirror x <-> y of 3D.
+Vec<3> mirrored(Vec<3> x) {
+  std::swap(x[0], x[1]);
+  return x;
+}
+
+// Per id, the id of the particle of `set` at the mirrored position (the lattice must map
+// onto itself); fails for a particle without one.
+std::map<std::uint32_t, std::uint32_t> mirror_partners(const ParticleSet<3>& set) {
+  std::map<std::uint32_t, std::uint32_t> out;
+  for (std::size_t i = 0; i < set.size(); ++i)
+    for (std::size_t j = 0; j < set.size(); ++j)
+      if ((set.r[j] - mirrored(set.r[i])).norm() < 1e-9) out[set.id[i]] = set.id[j];
+  return out;
+}
+
+// The case computed on the perturbed state (a) and on its mirror image (b, every particle
+// at its partner's mirrored place, with its mirrored velocity and its density), with the
+// base scene's block and tank made square (6 x 6 x 5 fluid particles, symmetric about
+// x = y). Returns the issues: b's values must be a's, vector components x and y swapped.
+std::vector<std::string> mirror_issues(const Case& c) {
+  Case square = c;
+  square.overrides.insert(square.overrides.begin(),
+                          {"geometry.tank.max=[0.22, 0.22, 0.02]", "geometry.fluid_blocks[0].max=[0.16, 0.16, 0.10]"});
+  const Scene scene = scene_of<3>(square);
+  Simulation<3> a(scene), b(scene);
+  const auto fluid_partner = mirror_partners(a.state().fluid), wall_partner = mirror_partners(a.state().walls);
+  std::vector<std::string> issues;
+  if (fluid_partner.size() != a.state().fluid.size() || wall_partner.size() != a.state().walls.size())
+    return {
+        fmt::format("the lattice is not symmetric under x <-> y: {} of {} fluid, {} of {} wall particles "
+                    "have a mirror partner",
+                    fluid_partner.size(), a.state().fluid.size(), wall_partner.size(), a.state().walls.size())};
+  perturb(a.state());
+  for (const auto& [set_a, set_b, partner] : {std::tuple{&a.state().fluid, &b.state().fluid, &fluid_partner},
+                                              std::tuple{&a.state().walls, &b.state().walls, &wall_partner}}) {
+    std::map<std::uint32_t, std::size_t> index_b;
+    for (std::size_t j = 0; j < set_b->size(); ++j) index_b[set_b->id[j]] = j;
+    for (std::size_t i = 0; i < set_a->size(); ++i) {
+      const std::size_t j = index_b.at(partner->at(set_a->id[i]));
+      set_b->r[j] = mirrored(set_a->r[i]);
+      set_b->v[j] = mirrored(set_a->v[i]);
+      set_b->rho[j] = set_a->rho[i];
+    }
+  }
+  const std::vector<Table> ta = evaluate(a, c.kind), tb = evaluate(b, c.kind);
+  // tb with every row moved to its partner's id and x, y swapped in the vector fields: the
+  // reference that ta must match.
+  std::vector<Table> expected = tb;
+  for (std::size_t k = 0; k < tb.size(); ++k) {
+    const auto& partner = tb[k].set == "fluid" ? fluid_partner : wall_partner;
+    expected[k].rows.clear();
+    for (const auto& [id, row] : tb[k].rows) {
+      std::vector<double> r = row;
+      for (const Quantity& q : tb[k].fields)
+        if (q.count == 3) std::swap(r[q.first], r[q.first + 1]);
+      expected[k].rows[partner.at(id)] = r;  // the mirror is its own inverse
+    }
+  }
+  return compare(ta, expected);
+}
+
 // Every case of dimension D against its reference file.
 template <int D>
 void check_every_case() {
@@ -589,6 +666,27 @@ TEST_CASE("golden: every plugin's derivatives match its reference file") {
 
 TEST_CASE("golden 3D: every plugin's derivatives match its reference file") {
   check_every_case<3>();
+}
+
+// Every 3D case on the perturbed state and on its mirror image under x <-> y: the physics
+// is the same in every horizontal direction, so the derivatives must be the mirror images
+// (a y axis treated differently from x, or a component left out, fails this). Tolerance:
+// the golden one (the two states' particles are summed in different orders).
+TEST_CASE("golden 3D: every plugin's derivatives are symmetric under the mirror x <-> y") {
+  std::size_t passed = 0;
+  const std::vector<Case> cases = golden_cases<3>();
+  for (const Case& c : cases) {
+    INFO("golden case ", c.name, ", mirrored");
+    std::vector<std::string> issues;
+    try {
+      issues = mirror_issues(c);
+    } catch (const std::exception& e) {
+      issues = {std::string("evaluation failed: ") + e.what()};
+    }
+    for (const auto& i : issues) FAIL_CHECK(i);
+    passed += issues.empty() ? 1 : 0;
+  }
+  MESSAGE(passed << " of " << cases.size() << " 3D cases symmetric under x <-> y");
 }
 
 TEST_CASE("golden: the scene is the one the reference files describe") {
