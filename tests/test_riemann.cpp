@@ -4,8 +4,11 @@
 // - the beta-minmod limiter: minmod at beta = 1, superbee at 2, zero across an extremum, and
 //   the reconstructed states never cross;
 // - pairwise conservation on a perturbed block without walls or gravity: mass and momentum
-//   (conservative: sum m dv/dt + v dm/dt = 0, sum dm/dt = 0; non-conservative: sum m dv/dt = 0);
-// - a still tank stays still (to t = 0.3 s); both schemes run the coarse box dam break to
+//   (conservative: sum m dv/dt + v dm/dt = 0, sum dm/dt = 0; non-conservative: sum m dv/dt = 0),
+//   in 2D (12 x 8 particles) and in 3D (6 x 5 x 4, velocities with three components), and
+//   derivatives the same to the bit on one thread and on two, in both;
+// - a still tank stays still (to t = 0.3 s; in 3D too, to 0.15 s, the still tank scene with
+//   dimension 3 in a 0.22 m tank as in tests/test_still_tank.cpp); both schemes run the coarse box dam break to
 //   t = 0.4 s without NaN, no particle lost or through a wall, the front within 15% of the
 //   default run's;
 // - the scene check refuses a Riemann solver with artificial viscosity or a density filter and
@@ -23,6 +26,7 @@
 #include "core/physics/riemann_pass.hpp"
 #include "core/scene/scene.hpp"
 #include "core/sim/simulation.hpp"
+#include "tests/test_state_setup.hpp"
 
 using namespace sph;
 
@@ -54,14 +58,51 @@ end_time: 1.0
 output: {frames: false}
 )";
 
-// A deterministic jumble of positions, velocities and densities.
-void jumble(State<2>& s) {
+// kBlock in 3D (6 x 5 x 4 particles), and its fluid block's larger `max` for the thread
+// test: 32 x 16 particles in 2D, 16 x 11 x 6 in 3D (several dynamic chunks of the pair loop).
+template <int D>
+std::string block() {
+  if constexpr (D == 2)
+    return kBlock;
+  else
+    return test::replaced(kBlock, {{"dimension: 2", "dimension: 3"},
+                                   {"gravity: [0, 0]", "gravity: [0, 0, 0]"},
+                                   {"{min: [-1, -1], max: [1, 1]}", "{min: [-1, -1, -1], max: [1, 1, 1]}"},
+                                   {"{min: [0, 0], max: [0.22, 0.14]}", "{min: [0, 0, 0], max: [0.1, 0.08, 0.06]}"}});
+}
+template <int D>
+std::string larger_block() {
+  return D == 2 ? "geometry.fluid_blocks[0].max=[0.62, 0.3]" : "geometry.fluid_blocks[0].max=[0.3, 0.2, 0.1]";
+}
+
+// A deterministic jumble of positions, velocities and densities (3D: y components too).
+template <int D>
+void jumble(State<D>& s) {
   for (std::size_t i = 0; i < s.fluid.size(); ++i) {
     const double k = static_cast<double>(s.fluid.id[i]);
-    s.fluid.r[i] += 0.002 * Vec<2>(std::sin(1.3 * k), std::cos(2.1 * k));
-    s.fluid.v[i] = Vec<2>(0.3 * std::sin(0.7 * k), 0.2 * std::cos(1.7 * k));
+    Vec<D> dr, v;
+    if constexpr (D == 2) {
+      dr = Vec<D>(std::sin(1.3 * k), std::cos(2.1 * k));
+      v = Vec<D>(0.3 * std::sin(0.7 * k), 0.2 * std::cos(1.7 * k));
+    } else {
+      dr = Vec<D>(std::sin(1.3 * k), std::sin(0.9 * k), std::cos(2.1 * k));
+      v = Vec<D>(0.3 * std::sin(0.7 * k), 0.25 * std::sin(1.1 * k), 0.2 * std::cos(1.7 * k));
+    }
+    s.fluid.r[i] += 0.002 * dr;
+    s.fluid.v[i] = v;
     s.fluid.rho[i] *= 1.0 + 0.004 * std::sin(3.1 * k);
   }
+}
+
+// The still tank scene: configs/still_tank.yaml, in 3D in a 0.22 m x 0.22 m tank with
+// 0.12 m of water (as tests/test_still_tank.cpp).
+template <int D>
+std::vector<std::string> still_tank_sets() {
+  if constexpr (D == 2)
+    return {};
+  else
+    return {"dimension=3", "geometry.tank.min=[0, 0, 0]", "geometry.tank.max=[0.22, 0.22, 0.3]",
+            "geometry.fluid_blocks[0].min=[0.02, 0.02, 0.02]", "geometry.fluid_blocks[0].max=[0.20, 0.20, 0.14]"};
 }
 
 }  // namespace
@@ -98,21 +139,22 @@ TEST_CASE("beta-minmod limiter") {
   CHECK(riemann::limited_increment(-0.2, -0.3, -1.0, 1.0) == -riemann::limited_increment(0.2, 0.3, 1.0, 1.0));
 }
 
-TEST_CASE("Riemann schemes conserve mass and momentum pair by pair") {
+TEST_CASE_TEMPLATE("Riemann schemes conserve mass and momentum pair by pair", T, D2, D3) {
+  constexpr int D = T::value;
   for (const auto& scheme : kSchemes)
     for (const bool limiter : {true, false}) {
       CAPTURE(scheme);
       CAPTURE(limiter);
       const Scene scene = load_scene_text(
-          kBlock, "block.yaml",
+          block<D>(), "block.yaml",
           {"physics.riemann_solver={type: " + scheme + ", limiter: " + (limiter ? "true" : "false") + "}"});
-      Simulation<2> sim(scene);
-      State<2>& s = sim.state();
+      Simulation<D> sim(scene);
+      State<D>& s = sim.state();
       jumble(s);
       sim.evaluate_derivatives();
       const bool conservative = scheme == "conservative";
-      REQUIRE((s.dmdt_field != State<2>::kNoField) == conservative);
-      Vec<2> momentum = Vec<2>::Zero();
+      REQUIRE((s.dmdt_field != State<D>::kNoField) == conservative);
+      Vec<D> momentum = Vec<D>::Zero();
       double scale = 0, mass = 0, mass_scale = 0;
       for (std::size_t i = 0; i < s.fluid.size(); ++i) {
         const double dm = conservative ? s.fluid.extra[s.dmdt_field][i] : 0.0;
@@ -121,8 +163,8 @@ TEST_CASE("Riemann schemes conserve mass and momentum pair by pair") {
         mass += dm;
         mass_scale += std::abs(dm);
       }
-      MESSAGE(scheme << std::string(limiter ? " (limiter)" : " (first order)") << ": |sum momentum rate| "
-                     << momentum.norm() << " of " << scale << "; sum dm/dt " << mass << " of " << mass_scale);
+      MESSAGE(D << "D " << scheme << std::string(limiter ? " (limiter)" : " (first order)") << ": |sum momentum rate| "
+                << momentum.norm() << " of " << scale << "; sum dm/dt " << mass << " of " << mass_scale);
       CHECK(scale > 0);
       CHECK(momentum.norm() < 1e-12 * scale);
       CHECK(std::abs(mass) <= 1e-12 * mass_scale);
@@ -130,47 +172,52 @@ TEST_CASE("Riemann schemes conserve mass and momentum pair by pair") {
     }
 }
 
-TEST_CASE("Riemann derivatives do not depend on the thread count") {
+TEST_CASE_TEMPLATE("Riemann derivatives do not depend on the thread count", T, D2, D3) {
+  constexpr int D = T::value;
   const int before = omp_get_max_threads();
   for (const auto& scheme : kSchemes) {
     CAPTURE(scheme);
-    // 32 x 16 particles: several dynamic chunks of the pair loop.
-    const std::vector<std::string> sets = {"geometry.fluid_blocks[0].max=[0.62, 0.3]",
-                                           "physics.riemann_solver={type: " + scheme + "}"};
+    const std::vector<std::string> sets = {larger_block<D>(), "physics.riemann_solver={type: " + scheme + "}"};
     std::vector<std::vector<double>> runs;
     for (const int threads : {1, 2}) {
       omp_set_num_threads(threads);
-      Simulation<2> sim(load_scene_text(kBlock, "block.yaml", sets));
+      Simulation<D> sim(load_scene_text(block<D>(), "block.yaml", sets));
       jumble(sim.state());
       sim.evaluate_derivatives();
-      const ParticleSet<2>& f = sim.state().fluid;
+      const ParticleSet<D>& f = sim.state().fluid;
       std::vector<double> values;
-      for (std::size_t i = 0; i < f.size(); ++i)
-        values.insert(values.end(), {f.dvdt[i][0], f.dvdt[i][1], f.drhodt[i], f.drdt[i][0]});
-      if (sim.state().dmdt_field != State<2>::kNoField)
+      for (std::size_t i = 0; i < f.size(); ++i) {
+        values.insert(values.end(), f.dvdt[i].data(), f.dvdt[i].data() + D);
+        values.insert(values.end(), {f.drhodt[i], f.drdt[i][0]});
+      }
+      if (sim.state().dmdt_field != State<D>::kNoField)
         values.insert(values.end(), f.extra[sim.state().dmdt_field].begin(), f.extra[sim.state().dmdt_field].end());
       runs.push_back(values);
     }
-    CHECK(runs[0].size() >= 4 * 512);
+    CHECK(runs[0].size() >= (D + 2) * 512);
     CHECK(runs[0] == runs[1]);
   }
   omp_set_num_threads(before);
 }
 
-TEST_CASE("a still tank stays still with either Riemann scheme") {
+TEST_CASE_TEMPLATE("a still tank stays still with either Riemann scheme", T, D2, D3) {
+  constexpr int D = T::value;
   const std::string tank = std::string(SPH_SOURCE_DIR) + "/configs/still_tank.yaml";
-  const double speed_limit = 0.05 * std::sqrt(9.81 * 0.48);
+  const double H = D == 2 ? 0.48 : 0.12, speed_limit = 0.05 * std::sqrt(9.81 * H);  // H: the water depth
+  // 2D to 0.3 s; 3D to 0.15 s, as many acoustic crossings H / c0 (c0 = 10 sqrt(g H)).
+  const double t_end = D == 2 ? 0.3 : 0.15;
   for (const auto& scheme : kSchemes) {
     CAPTURE(scheme);
-    std::vector<std::string> sets = riemann_sets(scheme);
+    std::vector<std::string> sets = still_tank_sets<D>();
+    for (const auto& s : riemann_sets(scheme)) sets.push_back(s);
     sets.push_back("output.frames=false");
     const Scene scene = load_scene(tank, sets);
-    Simulation<2> sim(scene);
+    Simulation<D> sim(scene);
     const std::size_t n0 = sim.state().fluid.size();
-    sim.run_until(0.3);
+    sim.run_until(t_end);
     const Measurements m = sim.measure();
-    MESSAGE(scheme << ": max speed at t = 0.3 s " << m.max_speed << " m/s (limit " << speed_limit
-                   << "), max |rho/rho0 - 1| " << m.max_density_deviation);
+    MESSAGE(D << "D " << scheme << ": max speed at t = " << t_end << " s " << m.max_speed << " m/s (limit "
+              << speed_limit << "), max |rho/rho0 - 1| " << m.max_density_deviation);
     CHECK(m.max_speed < speed_limit);
     CHECK(sim.state().fluid.size() == n0);
   }
