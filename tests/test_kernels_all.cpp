@@ -5,7 +5,8 @@
 // - grad_factor is (dW/dr) / r (central differences);
 // - the gradient is odd and its lattice sum vanishes at an interior particle;
 // - the Shepard-normalised interpolation of a smooth field at a lattice particle
-//   converges at second order in h at fixed h/dx (slope fitted over 3 resolutions).
+//   converges at second order in h at fixed h/dx (slope fitted over 3 resolutions), in 2D
+//   and in 3D (a field varying along all three axes).
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -101,9 +102,21 @@ TEST_CASE_TEMPLATE("every kernel: normalisation, support, gradient", T, std::int
   });
 }
 
-TEST_CASE("every kernel: Shepard interpolation converges at second order (2D, fixed h/dx)") {
-  auto f = [](const Vec<2>& x) { return std::sin(2.0 * x[0] + 0.5) * std::cos(1.5 * x[1] - 0.3) + x[0] * x[1]; };
-  each_kernel<2>(1.0, [&](const auto& proto) {
+// A smooth field, x the first coordinate, z the last; in 3D it varies along y too.
+template <int D>
+double smooth_field(const Vec<D>& x) {
+  const double xz = std::sin(2.0 * x[0] + 0.5) * std::cos(1.5 * x[D - 1] - 0.3);
+  if constexpr (D == 2)
+    return xz + x[0] * x[1];
+  else
+    return xz * std::cos(1.2 * x[1] + 0.4) + x[0] * x[2] + 0.5 * x[1] * x[1];
+}
+
+TEST_CASE_TEMPLATE("every kernel: Shepard interpolation converges at second order (fixed h/dx)", T,
+                   std::integral_constant<int, 2>, std::integral_constant<int, 3>) {
+  constexpr int D = T::value;
+  auto f = [](const Vec<D>& x) { return smooth_field<D>(x); };
+  each_kernel<D>(1.0, [&](const auto& proto) {
     CAPTURE(std::string(proto.kName));
     std::vector<double> hs, errs;
     for (double h : {0.2, 0.1, 0.05}) {
@@ -112,7 +125,7 @@ TEST_CASE("every kernel: Shepard interpolation converges at second order (2D, fi
       const double dx = h / 1.3;
       // Error at lattice particles near the origin (interior: the lattice spans 4 supports).
       double err = 0;
-      const auto pts = lattice<2>(static_cast<int>(std::ceil(4 * h / dx)) + 3, dx);
+      const auto pts = lattice<D>(static_cast<int>(std::ceil(4 * h / dx)) + 3, dx);
       for (const auto& xa : pts) {
         if (xa.norm() > 2 * dx + 1e-12) continue;
         double num = 0, den = 0;
@@ -138,8 +151,8 @@ TEST_CASE("every kernel: Shepard interpolation converges at second order (2D, fi
       sxx += (std::log(hs[i]) - mx) * (std::log(hs[i]) - mx);
     }
     const double slope = sxy / sxx;
-    MESSAGE(std::string(proto.kName) << ": errors " << errs[0] << ", " << errs[1] << ", " << errs[2] << "; order "
-                                     << slope);
+    MESSAGE(D << "D " << std::string(proto.kName) << ": errors " << errs[0] << ", " << errs[1] << ", " << errs[2]
+              << "; order " << slope);
     CHECK(slope > 1.8);
     CHECK(slope < 2.5);
   });
