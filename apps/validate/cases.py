@@ -44,7 +44,36 @@ KO_L = 0.146  # m, Koshizuka & Oka's column width
 KO_RESOLUTIONS = [25, 50, 100]  # L / dx; 50 is the scene's
 
 GATE_RUNS = ["lobovsky_h300", "lobovsky_h300_gate", "lobovsky_h300_gate_slow"]  # --section gate
-SPHERIC_RUNS = ["spheric_test2"]  # --section spheric
+SPHERIC_2D_DX = [0.02, 0.01, 0.005]  # m: the 2D section's resolution study (0.02 m: the 3D case's dx)
+
+
+def spheric_2d_sets(dx):
+    """--set overrides for configs/spheric_test2_2d.yaml at dx: its geometry's convention
+    (wall surfaces at x = 0, 3.22 m and z = 0, inner rows dx/2 outside) and the probe h off
+    the box's upstream face (x = 0.8245 m)."""
+    half = 0.5 * dx
+    return [
+        f"dx={dx:.10g}",
+        f"geometry.tank.min={fmt_vec([-half, -half])}",
+        f"geometry.fluid_blocks[0].min={fmt_vec([2.0 + half, half])}",
+        f"geometry.fluid_blocks[0].max={fmt_vec([3.22 - half, 0.54 - half])}",
+        f"geometry.solids[0].min={fmt_vec([0.6645 + half, half])}",
+        f"geometry.solids[0].max={fmt_vec([0.8245 - half, 0.16 - half])}",
+        f"measurements.probes[0].position={fmt_vec([0.8245 + 1.3 * dx, 0.021])}",
+    ]
+
+
+# What else might move the 2D section's front, at dx = 10 mm: (name, overrides, label).
+SPHERIC_2D_VARIANTS = [
+    ("mdbc", ["physics.boundary=mdbc"], "mDBC walls"),
+    ("alpha0", ["physics.viscosity.alpha=0"], "no artificial viscosity"),
+    ("c40", ["fluid.c0_coefficient=40"], "c0 = 40 sqrt(g H)"),
+    ("gate", ["geometry.solids=[{name: box, shape: box, min: [0.6695, 0.005], max: [0.8195, 0.155]}, "
+              "{name: gate, shape: box, min: [1.985, 0.005], max: [1.995, 0.6], "
+              "motion: {type: translate, velocity: [0, 1.5], stop: 0.5}}]"], "a gate lifted at 1.5 m/s"),
+]
+SPHERIC_RUNS = (["spheric_test2"] + [f"spheric_test2_2d_dx{dx * 1000:g}mm" for dx in SPHERIC_2D_DX]
+                + [f"spheric_test2_2d_{v}" for v, _, _ in SPHERIC_2D_VARIANTS])  # --section spheric
 
 RUNS = [
     Run("martin_moyce_2to1", "configs/martin_moyce_2to1.yaml", about="M&M 2:1, a/dx = 40"),
@@ -70,6 +99,15 @@ RUNS = [
         about="Lobovsky H = 300 mm, gate lifted at 0.75 m/s"),
     # SPHERIC test 2, the 3D dam break against a box (issue 10), at the scene's dx = 0.02 m.
     Run("spheric_test2", "configs/spheric_test2.yaml", about="SPHERIC test 2 (3D), dx = 0.02 m"),
+] + [
+    Run(f"spheric_test2_2d_dx{dx * 1000:g}mm", "configs/spheric_test2_2d.yaml", spheric_2d_sets(dx),
+        about=f"SPHERIC test 2's centre-line section (2D), dx = {dx * 1000:g} mm")
+    for dx in SPHERIC_2D_DX
+] + [
+    Run(f"spheric_test2_2d_{v}", "configs/spheric_test2_2d.yaml", spheric_2d_sets(0.01) + sets + ["end_time=0.6"],
+        about=f"SPHERIC test 2's section (2D), dx = 10 mm, {label}")
+    for v, sets, label in SPHERIC_2D_VARIANTS
+] + [
     Run("box_mls", "configs/dambreak_box.yaml", _box, about="thesis case 1: MLS every 30 steps, alpha = 0.3"),
     Run("box_shepard", "configs/dambreak_box.yaml", _box + ["physics.density_filter.type=shepard"],
         about="thesis case 1: Shepard every 30 steps, alpha = 0.3"),

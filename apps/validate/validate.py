@@ -414,6 +414,7 @@ def spheric(args, md):
         if k < 4:
             te, ts = first_time(d["t_s"], d[f"{name}_m"], SPHERIC_WET), first_time(s["t"], s[f"h_{name}"], SPHERIC_WET)
             arrivals[name] = (te, ts, (ts - te) / te)
+    fig.tight_layout()
     png_h = savefig(fig, args, "spheric_heights.png")
     # H4: the level over the first 2 s, on the measured times.
     early = (d["t_s"] <= min(2.0, t_end))
@@ -441,8 +442,26 @@ def spheric(args, md):
                       f"({100 * (ps[i_s] - pe[ie]) / pe[ie]:+.0f}%) | {raw_e:.0f} | {raw_s:.0f} |")
         if k == 1:
             p1 = (pe[ie], ps[i_s], (ps[i_s] - pe[ie]) / pe[ie], d["t_s"][ie], s["t"][i_s])
+    fig.tight_layout()
     png_p = savefig(fig, args, "spheric_pressures.png")
     pics = [spheric_picture(args, run, t, ((0.6645, 0.3, 0.0), (0.8245, 0.7, 0.16))) for t in (0.4, 1.0)]
+    # The 2D centre-line section: what resolution and the scheme change.
+    var = {v: [first_time(series(args, f"spheric_test2_2d_{v}")["t"], series(args, f"spheric_test2_2d_{v}")[f"h_{n}"],
+                          SPHERIC_WET) for n in ("H3", "H2")] for v, _, _ in cases.SPHERIC_2D_VARIANTS}
+    res_rows, res = [], []
+    for dx2 in cases.SPHERIC_2D_DX:
+        name2 = f"spheric_test2_2d_dx{dx2 * 1000:g}mm"
+        s2, sm2 = series(args, name2), summary(args, name2)
+        arr = [first_time(s2["t"], s2[f"h_{n}"], SPHERIC_WET) for n in ("H3", "H2")]
+        p2 = moving_average(s2["t"], np.nan_to_num(s2["p_P1"]), SPHERIC_FILTER)
+        w2 = (s2["t"] >= 0.3) & (s2["t"] < 0.7)
+        k2 = int(np.argmax(np.where(w2, p2, -np.inf)))
+        h42 = np.interp(d["t_s"][early], s2["t"], s2["h_H4"])
+        e42 = float(np.max(np.abs((h42 - d["H4_m"][early]) / d["H4_m"][early])))
+        res.append((dx2, arr, p2[k2], e42))
+        res_rows.append(f"| {dx2 * 1000:g} mm | {sm2['fluid_particles']:,} | {arr[0]:.3f} ({100 * (arr[0] - arrivals['H3'][0]) / arrivals['H3'][0]:+.0f}%) | "
+                        f"{arr[1]:.3f} ({100 * (arr[1] - arrivals['H2'][0]) / arrivals['H2'][0]:+.0f}%) | {100 * e42:.1f}% | "
+                        f"{p2[k2]:.0f} Pa at {s2['t'][k2]:.3f} s ({100 * (p2[k2] - p1[0]) / p1[0]:+.0f}%) | {sm2['wall_seconds']:.0f} s |")
     arr_ok = all(abs(e) <= 0.05 for _, _, e in arrivals.values())
     rows = [f"| arrival at {n} (level {SPHERIC_WET * 100:.0f} cm) within 5% | measured {te:.3f} s, SPH {ts:.3f} s "
             f"({100 * e:+.1f}%) | {'yes' if abs(e) <= 0.05 else 'no'} |" for n, (te, ts, e) in arrivals.items()]
@@ -455,6 +474,7 @@ def spheric(args, md):
                 f"{sm['wall_particles']:,} wall particles, {sm['steps']} steps to {sm['t']:.2f} s in "
                 f"{sm['wall_seconds'] / 60:.1f} min on {sm['threads']} threads | "
                 f"{'yes' if sm['wall_seconds'] < 1800 and sm['threads'] <= 2 else 'no'} |")
+    base10 = next(r for r in res if abs(r[0] - 0.01) < 1e-12)  # the variants' resolution
     md += [
         SPHERIC_HEADING,
         "",
@@ -488,7 +508,35 @@ def spheric(args, md):
         "|---|---|---|---|---|---|---|",
     ] + p_rows + [
         "",
-        "The flow at t = 0.4 s (the front hits the box) and 1.0 s (it has reached the far wall and runs back); "
+        "**The centre-line section in 2D at three resolutions** (configs/spheric_test2_2d.yaml; in 2D the box "
+        "spans the tank, so only the reservoir, the run-up to the box and the first impact compare): "
+        f"arrivals at H3 and H2 ({SPHERIC_WET * 100:.0f} cm), H4's largest error over the first 2 s, and P1's "
+        f"first peak ({SPHERIC_FILTER * 1000:.0f} ms average), against the measured values above.",
+        "",
+        "| dx | fluid particles | H3 arrival (s) | H2 arrival (s) | H4, largest error | P1 first peak | wall time |",
+        "|---|---|---|---|---|---|---|",
+    ] + res_rows + [
+        "",
+        "The same section at dx = 10 mm with one change each, arrivals at H3 and H2: "
+        + "; ".join(f"{label} {var[v][0]:.3f} and {var[v][1]:.3f} s" for v, _, label in cases.SPHERIC_2D_VARIANTS)
+        + f" (the scene's {base10[1][0]:.3f} and {base10[1][1]:.3f} s).",
+        "",
+        f"What it says. The arrivals do not move with resolution: from dx = {res[0][0] * 1000:g} to "
+        f"{res[-1][0] * 1000:g} mm the 2D section reaches H3 at {res[0][1][0]:.3f} and {res[-1][1][0]:.3f} s, "
+        f"and the 3D case at {arrivals['H3'][1]:.3f} s, against the measured {arrivals['H3'][0]:.3f} s: the "
+        "instant release on a dry floor runs the first 0.5 m slower than the experiment's front did, a "
+        f"property of the model (no wall model, viscosity or sound speed above moves it by more than "
+        f"{max(abs(var[v][0] - base10[1][0]) for v in ('mdbc', 'alpha0', 'c40')):.3f} s), not of the lattice; "
+        "a lifted gate delays it further. The H1 delay follows from it. The first impact's peak falls "
+        f"with resolution, {res[0][2]:.0f} to {res[-1][2]:.0f} Pa in the 2D section against the measured "
+        f"{p1[0]:.0f} Pa: at 2 cm the front meets the box as a coherent block whose weakly compressible "
+        "water hammer (rho c0 |u|) outlasts the 5 ms average; the 3D case at that dx overshoots likewise. "
+        f"H4's largest error (late in the 2 s, where the level is lowest) falls too, {100 * res[0][3]:.1f}% to "
+        f"{100 * res[-1][3]:.1f}% in the 2D section. The 3D case is held at dx = 0.02 m by the 30-minute budget "
+        "on 2 cores: at 1 cm it would take about 16 times as long.",
+        "",
+        "The flow at t = 0.4 s (the front nears the box) and 1.0 s (it has passed the box, hit the wall behind it and "
+        "runs back); "
         "the frames are in the run's particles.pvd, which ParaView opens:",
         "",
         f"![SPHERIC t = 0.4 s]({pics[0]})",
