@@ -303,7 +303,7 @@ int run_dimension(const Scene& scene, const fs::path& dir, const RunOptions& opt
     pvd.reset(loop.pvd);
   } else {
     series.open(dir / "series.csv");
-    std::string extra_columns;  // the scene's probes and forces
+    std::string extra_columns;  // the scene's probes, gauges, forces and floating bodies
     for (const Probe& p : spec.probes) extra_columns += ",p_" + p.name;
     for (const Gauge& g : spec.gauges) extra_columns += ",h_" + g.name;
     for (const ForceRegion& r : spec.forces)
