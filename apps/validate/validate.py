@@ -446,8 +446,10 @@ def spheric(args, md):
     png_p = savefig(fig, args, "spheric_pressures.png")
     pics = [spheric_picture(args, run, t, ((0.6645, 0.3, 0.0), (0.8245, 0.7, 0.16))) for t in (0.4, 1.0)]
     # The 2D centre-line section: what resolution and the scheme change.
-    var = {v: [first_time(series(args, f"spheric_test2_2d_{v}")["t"], series(args, f"spheric_test2_2d_{v}")[f"h_{n}"],
-                          SPHERIC_WET) for n in ("H3", "H2")] for v, _, _ in cases.SPHERIC_2D_VARIANTS}
+    var = {}
+    for v, _, _ in cases.SPHERIC_2D_VARIANTS:
+        sv = series(args, f"spheric_test2_2d_{v}")
+        var[v] = [first_time(sv["t"], sv[f"h_{n}"], SPHERIC_WET) for n in ("H3", "H2")]
     res_rows, res = [], []
     for dx2 in cases.SPHERIC_2D_DX:
         name2 = f"spheric_test2_2d_dx{dx2 * 1000:g}mm"

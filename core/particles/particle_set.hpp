@@ -3,6 +3,7 @@
 // streams only what it reads, and a halo exchange or a device copy can move fields
 // as plain buffers. Fluid and walls are separate ParticleSets (a boundary model acts
 // on the (fluid, walls) pair instead of branching inside every force).
+#include <array>
 #include <cstdint>
 #include <string>
 #include <type_traits>
@@ -20,6 +21,12 @@ using VecArray = std::vector<Vec<D>>;
 
 template <int D>
 using Mat = Eigen::Matrix<double, D, D>;
+
+// The first D coordinates of a scene point (scenes store points as 3 numbers, m).
+template <int D>
+Vec<D> point_of(const std::array<double, 3>& a) {
+  return Eigen::Map<const Vec<D>>(a.data());
+}
 
 // A vector array as D consecutive doubles per element, for loops that index it flat;
 // nullptr when empty (a.data()->data() would reach through a null pointer).

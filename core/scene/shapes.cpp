@@ -257,11 +257,7 @@ VecArray<D> solid_points(const Shape& s, int layers, double dx, const std::strin
       return out;
     }
     case ShapeKind::file:
-      for (const auto& q : s.points) {
-        Vec<D> p;
-        for (int d = 0; d < D; ++d) p[d] = q[static_cast<std::size_t>(d)];
-        out.push_back(p);
-      }
+      for (const auto& q : s.points) out.push_back(point_of<D>(q));
       return out;
   }
   return out;

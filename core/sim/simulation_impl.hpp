@@ -905,20 +905,14 @@ template <int D>
 typename Simulation<D>::Samples Simulation<D>::sample() {
   const MeasurementSpec& spec = scene_.measurements;
   Samples out;
-  if (spec.probes.empty() && spec.gauges.empty() && spec.forces.empty()) return out;
-  for (const Gauge& g : spec.gauges) {
-    Vec<D> foot;
-    for (int d = 0; d < D; ++d) foot[d] = g.position[static_cast<std::size_t>(d)];
-    out.gauge_h.push_back(
-        std::visit([&](const auto& k) { return water_level<D>(s_.fluid, s_.fluid_owned(), k, foot); }, model_.kernel));
-  }
+  // Gauges read positions only; probes and forces need the neighbour lists.
+  for (const Gauge& g : spec.gauges)
+    out.gauge_h.push_back(std::visit(
+        [&](const auto& k) { return water_level<D>(s_.fluid, s_.fluid_owned(), k, point_of<D>(g.position)); },
+        model_.kernel));
   if (spec.probes.empty() && spec.forces.empty()) return out;
   sort_neighbours();
-  for (const Probe& p : spec.probes) {
-    Vec<D> x;
-    for (int d = 0; d < D; ++d) x[d] = p.position[static_cast<std::size_t>(d)];
-    out.probe_p.push_back(pressure_at(x));
-  }
+  for (const Probe& p : spec.probes) out.probe_p.push_back(pressure_at(point_of<D>(p.position)));
   const ParticleSet<D>& w = s_.walls;
   std::vector<char> in_box(w.size());
   for (const ForceRegion& region : spec.forces) {
