@@ -325,7 +325,7 @@ std::vector<Table> tables_of(const State<D>& s, Kind kind, bool summation,
       continue;
     }
     std::vector<double> row(f.dvdt[i].data(), f.dvdt[i].data() + D);
-    row.insert(row.end(), f.drdt[i].data(), f.drdt[i].data() + D);
+    row.insert(row.end(), f.transport(i).data(), f.transport(i).data() + D);
     row.push_back(f.drhodt[i]);
     if (s.thermal()) row.push_back(f.extra[s.dedt_field][i]);
     if (summation) row.push_back(f.rho[i]);

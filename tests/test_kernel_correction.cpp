@@ -91,7 +91,7 @@ TEST_CASE_TEMPLATE("kernel gradient correction: exact gradient of a linear field
   for (std::size_t i = 0; i < s.fluid.size(); ++i) {
     Vec<D> plain = Vec<D>::Zero();
     for (std::uint32_t q = s.fluid_fluid.begin(i); q < s.fluid_fluid.end(i); ++q) {
-      const std::uint32_t j = s.fluid_fluid.index[q];
+      const std::uint32_t j = s.fluid_fluid.at(i, q);
       const Vec<D> dr = s.fluid.r[i] - s.fluid.r[j];
       if (dr.squaredNorm() == 0.0 || dr.squaredNorm() >= k.support2) continue;
       plain += (s.fluid.m[j] / s.fluid.rho[j] * (f(s.fluid.r[j]) - f(s.fluid.r[i])) * k.grad_factor(dr.norm())) * dr;

@@ -453,11 +453,15 @@ TEST_CASE_TEMPLATE("neighbour list equals brute force and ignores the thread cou
     build_neighbour_list(grid, x, x.size(), *set, idx, radius, one);
     omp_set_num_threads(2);
     build_neighbour_list(grid, x, x.size(), *set, idx, radius, two);
+    // The fluid against itself is stored relative (2 bytes, j - i), the walls absolute.
+    CHECK(one.relative == (set == &x));
     CHECK(one.offset == two.offset);
     CHECK(one.index == two.index);
+    CHECK(one.delta == two.delta);
     std::size_t wrong = 0;
     for (std::size_t i = 0; i < x.size(); ++i) {
-      std::set<std::uint32_t> listed(one.index.begin() + one.begin(i), one.index.begin() + one.end(i));
+      std::set<std::uint32_t> listed;
+      for (std::uint32_t q = one.begin(i); q < one.end(i); ++q) listed.insert(one.at(i, q));
       std::set<std::uint32_t> brute;
       for (std::uint32_t j = 0; j < idx.binned; ++j)
         if ((x[i] - (*set)[j]).squaredNorm() < radius * radius) brute.insert(j);
@@ -465,4 +469,37 @@ TEST_CASE_TEMPLATE("neighbour list equals brute force and ignores the thread cou
     }
     CHECK(wrong == 0);
   }
+}
+
+// A set whose neighbours lie more than 32767 places apart in the cell order (a long strip:
+// one row of cells holds 40,000 particles) gets absolute lists, with the same neighbours.
+TEST_CASE("a list too spread for 2-byte offsets falls back to absolute indices") {
+  constexpr int D = 2;
+  const double spacing = 1.0, radius = 2.0 * spacing;  // cells of 2 x 2 lattice spacings
+  VecArray<D> x;
+  for (int k = 0; k < 4; ++k)
+    for (int i = 0; i < 20000; ++i) x.push_back(Vec<D>(i * spacing, k * spacing));
+  CellGrid<D> grid;
+  grid.cover(Vec<D>(0, 0), Vec<D>(19999 * spacing, 3 * spacing), radius);
+  typename CellGrid<D>::Index xi;
+  const auto order = grid.sort(x, xi);
+  VecArray<D> y(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) y[i] = x[order[i]];
+  NeighbourList list;
+  build_neighbour_list(grid, y, y.size(), y, xi, 1.5 * spacing, list);
+  CHECK_FALSE(list.relative);
+  CHECK(list.delta.empty());
+  long far = 0, wrong = 0;
+  for (std::size_t i = 0; i < y.size(); i += 97) {
+    std::set<std::uint32_t> listed, brute;
+    for (std::uint32_t q = list.begin(i); q < list.end(i); ++q) {
+      listed.insert(list.at(i, q));
+      far = std::max(far, std::abs(static_cast<long>(list.at(i, q)) - static_cast<long>(i)));
+    }
+    for (std::uint32_t j = 0; j < y.size(); ++j)
+      if ((y[i] - y[j]).squaredNorm() < 2.25 * spacing * spacing) brute.insert(j);
+    if (listed != brute) ++wrong;
+  }
+  CHECK(far > NeighbourList::kMaxDelta);
+  CHECK(wrong == 0);
 }

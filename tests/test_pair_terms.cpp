@@ -184,7 +184,7 @@ TEST_CASE_TEMPLATE("XSPH corrections sum to zero momentum and are non-zero where
   Vec<D> sum = Vec<D>::Zero();
   double scale = 0;
   for (std::size_t i = 0; i < s.fluid.size(); ++i) {
-    const Vec<D> corr = s.fluid.drdt[i] - s.fluid.v[i];
+    const Vec<D> corr = s.fluid.transport(i) - s.fluid.v[i];
     sum += s.fluid.m[i] * corr;
     scale += s.fluid.m[i] * corr.norm();
   }
@@ -193,7 +193,8 @@ TEST_CASE_TEMPLATE("XSPH corrections sum to zero momentum and are non-zero where
   State<D> u = block<D>(5, true);
   accel(u, Viscosity{NoViscosity{}}, XsphSettings{0.5});
   double worst = 0;
-  for (std::size_t i = 0; i < u.fluid.size(); ++i) worst = std::max(worst, (u.fluid.drdt[i] - u.fluid.v[i]).norm());
+  for (std::size_t i = 0; i < u.fluid.size(); ++i)
+    worst = std::max(worst, (u.fluid.transport(i) - u.fluid.v[i]).norm());
   CHECK(worst == 0.0);
 }
 

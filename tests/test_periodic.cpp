@@ -61,7 +61,7 @@ void check_halo_lists(const std::array<bool, 3>& axis, unsigned seed) {
   std::size_t mismatches = 0, pairs = 0;
   for (std::size_t i = 0; i < n; ++i) {
     std::multiset<std::uint32_t> found, expected;
-    for (std::uint32_t q = list.begin(i); q < list.end(i); ++q) found.insert(set.id[list.index[q]]);
+    for (std::uint32_t q = list.begin(i); q < list.end(i); ++q) found.insert(set.id[list.at(i, q)]);
     for (std::size_t j = 0; j < n; ++j) {
       Vec<D> dr = set.r[i] - set.r[j];
       for (int d = 0; d < D; ++d)

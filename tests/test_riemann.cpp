@@ -188,7 +188,7 @@ TEST_CASE_TEMPLATE("Riemann derivatives do not depend on the thread count", T, D
       std::vector<double> values;
       for (std::size_t i = 0; i < f.size(); ++i) {
         values.insert(values.end(), f.dvdt[i].data(), f.dvdt[i].data() + D);
-        values.insert(values.end(), {f.drhodt[i], f.drdt[i][0]});
+        values.insert(values.end(), {f.drhodt[i], f.transport(i)[0]});
       }
       if (sim.state().dmdt_field != State<D>::kNoField)
         values.insert(values.end(), f.extra[sim.state().dmdt_field].begin(), f.extra[sim.state().dmdt_field].end());

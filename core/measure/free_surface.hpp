@@ -19,11 +19,10 @@ std::vector<std::uint32_t> free_surface_particles(const State<D>& s, const Kerne
   std::vector<char> surface(static_cast<std::size_t>(n), 0);
   std::visit(
       [&](const auto& k) {
-        auto div_over = [&](const Vec<D>& ri, std::uint32_t from, std::uint32_t to, const NeighbourList& list,
-                            const ParticleSet<D>& set) {
+        auto div_over = [&](long i, const Vec<D>& ri, const NeighbourList& list, const ParticleSet<D>& set) {
           double div = 0;
-          for (std::uint32_t q = from; q < to; ++q) {
-            const std::uint32_t j = list.index[q];
+          for (std::uint32_t q = list.begin(i), e = list.end(i); q < e; ++q) {
+            const std::uint32_t j = list.at(i, q);
             const double r2 = (ri - set.r[j]).squaredNorm();
             if (r2 >= k.support2 || r2 == 0.0) continue;
             div -= set.m[j] / set.rho[j] * k.grad_factor(std::sqrt(r2)) * r2;
@@ -33,8 +32,7 @@ std::vector<std::uint32_t> free_surface_particles(const State<D>& s, const Kerne
 #pragma omp parallel for schedule(static)
         for (long i = 0; i < n; ++i) {
           const Vec<D> ri = s.fluid.r[i];
-          const double div = div_over(ri, s.fluid_fluid.begin(i), s.fluid_fluid.end(i), s.fluid_fluid, s.fluid) +
-                             div_over(ri, s.fluid_walls.begin(i), s.fluid_walls.end(i), s.fluid_walls, s.walls);
+          const double div = div_over(i, ri, s.fluid_fluid, s.fluid) + div_over(i, ri, s.fluid_walls, s.walls);
           surface[static_cast<std::size_t>(i)] = div < D - 0.5 ? 1 : 0;
         }
       },

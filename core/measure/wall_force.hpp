@@ -46,7 +46,7 @@ std::vector<std::array<double, 6>> body_loads(const State<D>& s, const Kernel<D>
 #pragma omp for schedule(dynamic, 128)
           for (long i = 0; i < n; ++i) {
             for (std::uint32_t q = s.fluid_walls.begin(i), e = s.fluid_walls.end(i); q < e; ++q) {
-              const std::uint32_t b = s.fluid_walls.index[q];
+              const std::uint32_t b = s.fluid_walls.at(i, q);
               const int kb = body[b];
               if (kb < 0) continue;
               std::fill(std::begin(one), std::end(one), b);

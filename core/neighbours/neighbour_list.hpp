@@ -1,10 +1,14 @@
 #pragma once
-// Neighbour lists (CSR): for each query particle i, the indices of the particles of one
-// set within `radius` = support + skin, in cell order. Built from the cell grid and kept
-// over steps (Verlet lists, core/sim/simulation_impl.hpp: rebuilt once the particles have
-// moved far enough to use up the skin), read by every right-hand side and pass, which
-// still test r < support. Each pass over a list visits ~1.2x the true neighbours instead
-// of the ~3x candidates of the 3^D cells. 4 bytes per neighbour.
+// Neighbour lists (CSR): for each query particle i, the particles of one set within
+// `radius` = support + skin, in cell order. Built from the cell grid and kept over steps
+// (Verlet lists, core/sim/simulation_impl.hpp: rebuilt once the particles have moved far
+// enough to use up the skin), read by every right-hand side and pass, which still test
+// r < support. Each pass over a list visits ~1.2x the true neighbours instead of the ~3x
+// candidates of the 3^D cells.
+// A list of a set against itself is stored relative (j - i in 2 bytes) when every pair
+// fits: in cell order a neighbour is at most two rows (2D) or planes (3D) of cells away,
+// a few thousand places, so the lists take half the memory (docs/performance.md); else,
+// and for lists between two sets, absolute (4 bytes per neighbour).
 // Deterministic for any thread count: a query's list is in cell order whoever builds it.
 #include <omp.h>
 
@@ -19,16 +23,33 @@
 namespace sph {
 
 struct NeighbourList {
-  // `index` holds kPadding valid entries past the last list, so a vectorised reader may
-  // round a list's length up to whole vectors (the extra lanes masked off) and never
+  // The entries hold kPadding valid values past the last list, so a vectorised reader
+  // may round a list's length up to whole vectors (the extra lanes masked off) and never
   // run a scalar remainder loop (core/physics/rhs.hpp).
   static constexpr std::uint32_t kPadding = 8;
-  std::vector<std::uint32_t> offset;  // size n + 1
-  std::vector<std::uint32_t> index;
+  static constexpr long kMaxDelta = 32767;  // |j - i| of a relative list
+  std::vector<std::uint32_t> offset;        // size n + 1; empty: no list at all (every range empty)
+  std::vector<std::uint32_t> index;         // absolute lists: j
+  std::vector<std::int16_t> delta;          // relative lists: j - i
+  bool relative = false;
 
-  std::uint32_t begin(std::size_t i) const { return offset[i]; }
-  std::uint32_t end(std::size_t i) const { return offset[i + 1]; }
-  std::size_t bytes() const { return (offset.capacity() + index.capacity()) * sizeof(std::uint32_t); }
+  std::uint32_t begin(std::size_t i) const { return offset.empty() ? 0u : offset[i]; }
+  std::uint32_t end(std::size_t i) const { return offset.empty() ? 0u : offset[i + 1]; }
+  // The q-th entry (begin(i) <= q < end(i)) of query i's list.
+  std::uint32_t at(std::size_t i, std::uint32_t q) const {
+    return relative ? static_cast<std::uint32_t>(static_cast<long>(i) + delta[q]) : index[q];
+  }
+  std::size_t entries() const { return offset.empty() ? 0 : offset.back(); }  // over all queries
+  // Drops every list: begin(i) = end(i) = 0 for any i, no memory held.
+  void clear() {
+    std::vector<std::uint32_t>().swap(offset);
+    std::vector<std::uint32_t>().swap(index);
+    std::vector<std::int16_t>().swap(delta);
+    relative = false;
+  }
+  std::size_t bytes() const {
+    return (offset.capacity() + index.capacity()) * sizeof(std::uint32_t) + delta.capacity() * sizeof(std::int16_t);
+  }
 };
 
 namespace detail {
@@ -62,14 +83,24 @@ std::uint32_t count_within(const double* x, const double* set, const std::uint32
   return count;
 }
 
+// Entries sized exactly (no growth by doubling), kPadding zeros past `total`.
+template <class T>
+void size_entries(std::vector<T>& v, std::size_t total) {
+  const std::size_t n = total + NeighbourList::kPadding;
+  if (v.capacity() < n || v.capacity() > n + n / 8) std::vector<T>().swap(v);
+  v.reserve(n + n / 32);  // a little room: a developing flow lengthens the lists slowly
+  v.assign(n, T{0});      // 0: valid in a non-empty set (j = 0, or j = i when relative)
+}
+
 // Two passes over the candidates of the 3^D cells around each query: one counts the
-// neighbours (the offsets, by a prefix sum), one writes them in place. No per-thread
+// neighbours (the offsets, by a prefix sum), one writes them in place (relative entries
+// if `self` and they all fit, else a second writing pass in absolute ones). No per-thread
 // copy of the lists: the memory is the lists themselves (docs/performance.md), for twice
 // the distance tests of one pass, paid only when the lists are rebuilt.
 template <int D, bool kMapped>
 void build_neighbour_list(const CellGrid<D>& grid, const VecArray<D>& query, std::size_t nquery, const VecArray<D>& set,
                           const typename CellGrid<D>::Index& cells, double radius, NeighbourList& out,
-                          const std::uint32_t* map) {
+                          const std::uint32_t* map, bool self) {
   const double r2max = radius * radius;
   out.offset.assign(nquery + 1, 0);
   const auto nq = static_cast<long>(nquery);
@@ -93,7 +124,13 @@ void build_neighbour_list(const CellGrid<D>& grid, const VecArray<D>& query, std
     for (const auto& rg : grid.ranges(query[static_cast<std::size_t>(i)], cells)) c += rg.end - rg.begin;
     return c;
   };
-  bool disagree = false;
+  bool disagree = false, too_far = false;
+  // Relative entries only for a set against itself in its own cell order.
+  out.relative = self && !kMapped;
+  if (out.relative)
+    std::vector<std::uint32_t>().swap(out.index);
+  else
+    std::vector<std::int16_t>().swap(out.delta);
 #pragma omp parallel
   {
     std::vector<std::uint32_t> scratch;  // one query's candidates
@@ -108,21 +145,50 @@ void build_neighbour_list(const CellGrid<D>& grid, const VecArray<D>& query, std
 #pragma omp single
     {
       for (std::size_t i = 0; i < nquery; ++i) out.offset[i + 1] += out.offset[i];
-      const std::size_t total = out.offset[nquery];
-      out.index.resize(total + NeighbourList::kPadding);
-      std::fill(out.index.begin() + static_cast<long>(total), out.index.end(), 0u);  // 0: valid in a non-empty set
+      if (out.relative)
+        size_entries(out.delta, out.offset[nquery]);
+      else
+        size_entries(out.index, out.offset[nquery]);
     }
+    // Writes every query's entries; false if a relative one does not fit in 2 bytes.
+    auto write = [&](bool relative) {
+      bool fits = true;
 #pragma omp for schedule(static)
-    for (long i = 0; i < nq; ++i) {
-      const std::size_t c = candidates(i);
-      if (scratch.size() < c + 1) scratch.resize(2 * c + 1);
-      const std::uint32_t kept = compact(i, scratch.data());
-      if (kept != out.offset[static_cast<std::size_t>(i) + 1] - out.offset[static_cast<std::size_t>(i)]) {
+      for (long i = 0; i < nq; ++i) {
+        const std::size_t c = candidates(i);
+        if (scratch.size() < c + 1) scratch.resize(2 * c + 1);
+        const std::uint32_t kept = compact(i, scratch.data());
+        const std::uint32_t at = out.offset[static_cast<std::size_t>(i)];
+        if (kept != out.offset[static_cast<std::size_t>(i) + 1] - at) {
 #pragma omp atomic write
-        disagree = true;  // a bug, never a result (see distance2): reported below, nothing overrun
-        continue;
+          disagree = true;  // a bug, never a result (see distance2): reported below, nothing overrun
+          continue;
+        }
+        if (!relative) {
+          std::copy(scratch.data(), scratch.data() + kept, out.index.data() + at);
+          continue;
+        }
+        for (std::uint32_t e = 0; e < kept; ++e) {
+          const long d = static_cast<long>(scratch[e]) - i;
+          fits = fits && d >= -NeighbourList::kMaxDelta && d <= NeighbourList::kMaxDelta;
+          out.delta[at + e] = static_cast<std::int16_t>(d);
+        }
       }
-      std::copy(scratch.data(), scratch.data() + kept, out.index.data() + out.offset[static_cast<std::size_t>(i)]);
+      return fits;
+    };
+    if (!write(out.relative)) {
+#pragma omp atomic write
+      too_far = true;
+    }
+#pragma omp barrier
+    if (too_far) {  // some pair too far apart in the order: every list absolute
+#pragma omp single
+      {
+        std::vector<std::int16_t>().swap(out.delta);
+        out.relative = false;
+        size_entries(out.index, out.offset[nquery]);
+      }
+      write(false);
     }
   }
   if (disagree)
@@ -134,15 +200,17 @@ void build_neighbour_list(const CellGrid<D>& grid, const VecArray<D>& query, std
 // Lists, for queries [0, nquery) of `query`, the particles of `set` (binned in `cells`)
 // within `radius`. `radius` must not exceed the grid's cell size. If `map` is given,
 // `set` is not in cell order and map[q] is the particle at sorted position q (the
-// cells' order): the list then holds particle indices (periodic halos).
+// cells' order): the list then holds particle indices (periodic halos). The list is
+// relative (NeighbourList::relative) when `query` is `set` and every pair fits.
 template <int D>
 void build_neighbour_list(const CellGrid<D>& grid, const VecArray<D>& query, std::size_t nquery, const VecArray<D>& set,
                           const typename CellGrid<D>::Index& cells, double radius, NeighbourList& out,
                           const std::uint32_t* map = nullptr) {
+  const bool self = &query == &set;
   if (map)
-    detail::build_neighbour_list<D, true>(grid, query, nquery, set, cells, radius, out, map);
+    detail::build_neighbour_list<D, true>(grid, query, nquery, set, cells, radius, out, map, self);
   else
-    detail::build_neighbour_list<D, false>(grid, query, nquery, set, cells, radius, out, nullptr);
+    detail::build_neighbour_list<D, false>(grid, query, nquery, set, cells, radius, out, nullptr, self);
 }
 
 }  // namespace sph

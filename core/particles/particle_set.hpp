@@ -49,8 +49,13 @@ struct ParticleSet {
 
   // Time derivatives, written by the right-hand side.
   VecArray<D> dvdt;            // acceleration, m/s^2
-  VecArray<D> drdt;            // transport velocity (v + XSPH), m/s
+  VecArray<D> drdt;            // transport velocity (v + XSPH), m/s; empty without transport_velocity
   std::vector<double> drhodt;  // density rate, kg/m^3/s
+
+  // False where dr/dt is v itself (no XSPH, and for walls): drdt stays empty and the
+  // integrators move particles with v (a scene pays only for what it uses: 16 bytes
+  // per particle in 2D, 24 in 3D). Set with use_transport_velocity.
+  bool transport_velocity = true;
 
   // Extra per-particle scalars a plugin asks for at setup (a scene pays only for the
   // plugins it uses). Reordering permutes them with the rest.
@@ -58,6 +63,16 @@ struct ParticleSet {
   std::vector<std::vector<double>> extra;
 
   std::size_t size() const { return r.size(); }
+
+  void use_transport_velocity(bool on) {
+    transport_velocity = on;
+    if (on)
+      drdt.resize(size(), Vec<D>::Zero());
+    else
+      VecArray<D>().swap(drdt);
+  }
+  // dr/dt of particle i (outside per-pair loops: they dispatch on transport_velocity once).
+  const Vec<D>& transport(std::size_t i) const { return transport_velocity ? drdt[i] : v[i]; }
 
   void resize(std::size_t n) {
     r.resize(n, Vec<D>::Zero());
@@ -69,7 +84,7 @@ struct ParticleSet {
     m.resize(n, 0.0);
     id.resize(n, 0);
     dvdt.resize(n, Vec<D>::Zero());
-    drdt.resize(n, Vec<D>::Zero());
+    if (transport_velocity) drdt.resize(n, Vec<D>::Zero());
     drhodt.resize(n, 0.0);
     for (auto& e : extra) e.resize(n, 0.0);
   }
@@ -85,7 +100,7 @@ struct ParticleSet {
     m[to] = m[from];
     id[to] = id[from];
     dvdt[to] = dvdt[from];
-    drdt[to] = drdt[from];
+    if (transport_velocity) drdt[to] = drdt[from];
     drhodt[to] = drhodt[from];
     for (auto& e : extra) e[to] = e[from];
   }
@@ -111,7 +126,7 @@ struct ParticleSet {
     gather_field(m, order);
     gather_field(id, order);
     gather_field(dvdt, order);
-    gather_field(drdt, order);
+    if (transport_velocity) gather_field(drdt, order);
     gather_field(drhodt, order);
     for (auto& e : extra) gather_field(e, order);
     // The scratch is released, not kept: sorts come only with the (infrequent) list
@@ -123,7 +138,7 @@ struct ParticleSet {
 
   // Bytes held per particle (capacity, all fields): written in docs/performance.md.
   std::size_t bytes_per_particle() const {
-    const std::size_t vec = 4 * sizeof(Vec<D>);
+    const std::size_t vec = (transport_velocity ? 4 : 3) * sizeof(Vec<D>);
     const std::size_t scal = 7 * sizeof(double) + sizeof(std::uint32_t) + extra.size() * sizeof(double);
     return vec + scal;
   }

@@ -32,7 +32,7 @@ void energy_pass(State<D>& s, const K& k, const V& visc) {
     double rate = 0;
     auto add = [&](const ParticleSet<D>& set, const NeighbourList& list) {
       for (std::uint32_t q = list.begin(i), q_end = list.end(i); q < q_end; ++q) {
-        const std::uint32_t j = list.index[q];
+        const std::uint32_t j = list.at(i, q);
         const Vec<D> dr = ri - set.r[j];
         const double r2 = dr.squaredNorm();
         if (r2 >= support2 || r2 == 0.0) continue;

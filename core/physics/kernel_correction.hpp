@@ -33,7 +33,7 @@ long correction_matrices(const State<D>& s, const K& k, bool walls, double min_r
     Mat<D> m = Mat<D>::Zero();
     auto add = [&](const ParticleSet<D>& set, const NeighbourList& list) {
       for (std::uint32_t q = list.begin(i), q_end = list.end(i); q < q_end; ++q) {
-        const std::uint32_t j = list.index[q];
+        const std::uint32_t j = list.at(i, q);
         const Vec<D> dr = ri - set.r[j];  // r_a - r_b
         const double r2 = dr.squaredNorm();
         if (r2 >= support2 || r2 == 0.0) continue;
@@ -85,7 +85,7 @@ void renormalised_density_gradient(const State<D>& s, const K& k, const std::vec
     const double rhoi = f.rho[i];
     Vec<D> g = Vec<D>::Zero();
     for (std::uint32_t q = s.fluid_fluid.begin(i), q_end = s.fluid_fluid.end(i); q < q_end; ++q) {
-      const std::uint32_t j = s.fluid_fluid.index[q];
+      const std::uint32_t j = s.fluid_fluid.at(i, q);
       const Vec<D> dr = ri - f.r[j];
       const double r2 = dr.squaredNorm();
       if (r2 >= support2 || r2 == 0.0) continue;

@@ -26,6 +26,8 @@
 // count. The kernel and viscosity are template parameters: one std::visit per pass.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <type_traits>
 
 #include "core/physics/kernel_correction.hpp"
 #include "core/physics/riemann_pass.hpp"
@@ -71,14 +73,12 @@ double sps_pass(State<D>& s, const K& k, const LaminarSpsViscosity& visc) {
       const double F = k.grad_factor(std::sqrt(r2));
       grad.noalias() -= ((mb / rhob) * F) * (vi - vb) * dr.transpose();
     };
-    const std::uint32_t* ff = s.fluid_fluid.index.data();
     for (std::uint32_t q = s.fluid_fluid.begin(i), e = s.fluid_fluid.end(i); q < e; ++q) {
-      const std::uint32_t j = ff[q];
+      const std::uint32_t j = s.fluid_fluid.at(i, q);
       add(fr[j], fv[j], frho[j], fm[j]);
     }
-    const std::uint32_t* fw = s.fluid_walls.index.data();
     for (std::uint32_t q = s.fluid_walls.begin(i), e = s.fluid_walls.end(i); q < e; ++q) {
-      const std::uint32_t j = fw[q];
+      const std::uint32_t j = s.fluid_walls.at(i, q);
       add(wr[j], wv[j], wrho[j], wm[j]);
     }
     double nu_t = 0;
@@ -247,6 +247,21 @@ inline void add_pairs(const K& k_in, const V& visc_in, const Diff& diff_in, cons
   a.xs[0] += xs0, a.xs[1] += xs1, a.xs[2] += xs2;
 }
 
+// Particle i's relative list d[0, n) (core/neighbours/neighbour_list.hpp) as particle
+// indices in `out`, to whole 8-lane vectors (the lanes past n hold i), for add_pairs: with
+// 2-byte entries in its own loop GCC 12 vectorises the pair loop in 16-byte vectors, 2
+// doubles to a vector instead of 4 (40% slower, docs/performance.md).
+inline const std::uint32_t* absolute_list(const std::int16_t* d, std::uint32_t n, std::uint32_t i,
+                                          std::vector<std::uint32_t>& out) {
+  const std::uint32_t n_vec = (n + 7u) & ~7u;
+  if (out.size() < n_vec) out.resize(2 * n_vec);
+  const auto base = static_cast<std::int32_t>(i);
+  std::uint32_t* o = out.data();
+#pragma omp simd
+  for (std::uint32_t q = 0; q < n_vec; ++q) o[q] = static_cast<std::uint32_t>(base + (q < n ? d[q] : 0));
+  return o;
+}
+
 // kCorrected: the kernel gradient is A_a grad_a W_ab (s.gradient_correction) in the
 // continuity, pressure, artificial-viscosity, tensile and SPS terms.
 template <int D, class K, class V, class Diff, class Tens, bool kCorrected>
@@ -260,40 +275,49 @@ void fluid_pass(State<D>& s, const K& k, const V& visc, const Diff& diff, const 
   const Mat<D>* corr = nullptr;
   if constexpr (kCorrected) corr = s.gradient_correction.data();
   const bool xsph = eps != 0.0;
+  const bool transport = f.transport_velocity;
+  if (xsph && !transport) throw RuntimeFailure("XSPH without a transport-velocity array (internal error)");
   double inv_wdp = 0;
   if constexpr (Tens::kActive) inv_wdp = 1.0 / k.w(tens.dp);
   const std::uint32_t* ff = s.fluid_fluid.index.data();
+  const std::int16_t* ffd = s.fluid_fluid.delta.data();
+  const bool relative = s.fluid_fluid.relative;
   const std::uint32_t* fw = s.fluid_walls.index.data();
   double max_mu = 0, max_acc2 = 0;
 
   // Dynamic chunks: free-surface particles have fewer neighbours than interior ones.
   // Each particle is computed alone and the reductions are maxima: same bits for any schedule.
-#pragma omp parallel for schedule(dynamic, 128) reduction(max : max_mu, max_acc2)
-  for (long i = 0; i < n; ++i) {
-    PairSums<D> a = own_values(f, static_cast<std::size_t>(i));
-    if constexpr (kCorrected)
-      for (int d = 0; d < D; ++d)
-        for (int e = 0; e < D; ++e) a.corr[3 * d + e] = corr[i](d, e);  // 3 x 3 layout
-    if constexpr (V::kSps)
-      for (int c = 0; c < kSymComponents<D>; ++c) a.tau[c] = ftau[i][c];
-    const auto ui = static_cast<std::uint32_t>(i);
-    const std::uint32_t fb = s.fluid_fluid.begin(i), wb = s.fluid_walls.begin(i);
-    const std::uint32_t nf = s.fluid_fluid.end(i) - fb, nw = s.fluid_walls.end(i) - wb;
-    if (xsph)
-      add_pairs<D, K, V, Diff, Tens, kCorrected, true, true>(k, visc, diff, tens, inv_wdp, ui, a, fluid, ff + fb, nf);
-    else
-      add_pairs<D, K, V, Diff, Tens, kCorrected, true, false>(k, visc, diff, tens, inv_wdp, ui, a, fluid, ff + fb, nf);
-    add_pairs<D, K, V, Diff, Tens, kCorrected, false, false>(k, visc, diff, tens, inv_wdp, ui, a, walls, fw + wb, nw);
-    Vec<D> acc, drdt;
-    for (int d = 0; d < D; ++d) {
-      acc[d] = a.acc[d] + g[d];
-      drdt[d] = xsph ? f.v[i][d] + eps * a.xs[d] : f.v[i][d];
+#pragma omp parallel reduction(max : max_mu, max_acc2)
+  {
+    std::vector<std::uint32_t> absolute;  // this thread's relative list as indices
+#pragma omp for schedule(dynamic, 128)
+    for (long i = 0; i < n; ++i) {
+      PairSums<D> a = own_values(f, static_cast<std::size_t>(i));
+      if constexpr (kCorrected)
+        for (int d = 0; d < D; ++d)
+          for (int e = 0; e < D; ++e) a.corr[3 * d + e] = corr[i](d, e);  // 3 x 3 layout
+      if constexpr (V::kSps)
+        for (int c = 0; c < kSymComponents<D>; ++c) a.tau[c] = ftau[i][c];
+      const auto ui = static_cast<std::uint32_t>(i);
+      const std::uint32_t fb = s.fluid_fluid.begin(i), wb = s.fluid_walls.begin(i);
+      const std::uint32_t nf = s.fluid_fluid.end(i) - fb, nw = s.fluid_walls.end(i) - wb;
+      const std::uint32_t* list = relative ? absolute_list(ffd + fb, nf, ui, absolute) : ff + fb;
+      if (xsph)
+        add_pairs<D, K, V, Diff, Tens, kCorrected, true, true>(k, visc, diff, tens, inv_wdp, ui, a, fluid, list, nf);
+      else
+        add_pairs<D, K, V, Diff, Tens, kCorrected, true, false>(k, visc, diff, tens, inv_wdp, ui, a, fluid, list, nf);
+      add_pairs<D, K, V, Diff, Tens, kCorrected, false, false>(k, visc, diff, tens, inv_wdp, ui, a, walls, fw + wb, nw);
+      Vec<D> acc, drdt;
+      for (int d = 0; d < D; ++d) {
+        acc[d] = a.acc[d] + g[d];
+        drdt[d] = xsph ? f.v[i][d] + eps * a.xs[d] : f.v[i][d];
+      }
+      f.drhodt[i] = a.drho;
+      f.dvdt[i] = acc;
+      if (transport) f.drdt[i] = drdt;
+      max_mu = std::max(max_mu, a.mu);
+      max_acc2 = std::max(max_acc2, acc.squaredNorm());
     }
-    f.drhodt[i] = a.drho;
-    f.dvdt[i] = acc;
-    f.drdt[i] = drdt;
-    max_mu = std::max(max_mu, a.mu);
-    max_acc2 = std::max(max_acc2, acc.squaredNorm());
   }
   s.max_mu = max_mu;
   s.max_accel = std::sqrt(max_acc2);
@@ -310,9 +334,8 @@ void wall_pass(State<D>& s, const K& k) {
   for (long i = 0; i < binned; ++i) {
     const Vec<D> ri = w.r[i], vi = w.v[i];
     double drho = 0;
-    const std::uint32_t* wf = s.wall_fluid.index.data();
     for (std::uint32_t q = s.wall_fluid.begin(i), e = s.wall_fluid.end(i); q < e; ++q) {
-      const std::uint32_t j = wf[q];
+      const std::uint32_t j = s.wall_fluid.at(i, q);
       const Vec<D> dr = ri - f.r[j];
       const double r2 = dr.squaredNorm();
       if (r2 >= support2) continue;

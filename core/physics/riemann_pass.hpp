@@ -90,7 +90,7 @@ void riemann_gradients(State<D>& s, const K& k) {
     Vec<D> gr = Vec<D>::Zero();
     Mat<D> g = Mat<D>::Zero();
     for (std::uint32_t q = s.fluid_fluid.begin(i), e = s.fluid_fluid.end(i); q < e; ++q) {
-      const std::uint32_t j = s.fluid_fluid.index[q];
+      const std::uint32_t j = s.fluid_fluid.at(i, q);
       const Vec<D> dr = ri - f.r[j];
       const double r2 = dr.squaredNorm();
       if (r2 >= k.support2 || r2 == 0.0) continue;
@@ -114,6 +114,8 @@ void riemann_pass(State<D>& s, const K& k, const RiemannSettings& rs, double eps
   const double beta = rs.beta;
   const bool limiter = rs.limiter;
   const bool xsph = eps != 0.0;
+  const bool transport = f.transport_velocity;
+  if (xsph && !transport) throw RuntimeFailure("XSPH without a transport-velocity array (internal error)");
   const Vec<D> g = s.gravity;
   const auto n = static_cast<long>(s.fluid_owned());
   const Vec<D>* grho = limiter ? s.riemann_grad_rho.data() : nullptr;
@@ -183,14 +185,14 @@ void riemann_pass(State<D>& s, const K& k, const RiemannSettings& rs, double eps
     };
 
     for (std::uint32_t q = s.fluid_fluid.begin(i), e = s.fluid_fluid.end(i); q < e; ++q)
-      pair.template operator()<true>(s.fluid_fluid.index[q]);
+      pair.template operator()<true>(s.fluid_fluid.at(i, q));
     for (std::uint32_t q = s.fluid_walls.begin(i), e = s.fluid_walls.end(i); q < e; ++q)
-      pair.template operator()<false>(s.fluid_walls.index[q]);
+      pair.template operator()<false>(s.fluid_walls.at(i, q));
 
     acc += g;
     f.drhodt[i] = drho;
     f.dvdt[i] = acc;
-    f.drdt[i] = xsph ? Vec<D>(vi + eps * xs) : vi;
+    if (transport) f.drdt[i] = xsph ? Vec<D>(vi + eps * xs) : vi;
     if (dmdt) dmdt[i] = dm;
     max_mu = std::max(max_mu, mu_i);
     max_acc2 = std::max(max_acc2, acc.squaredNorm());

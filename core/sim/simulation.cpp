@@ -437,7 +437,7 @@ int run_dimension(const Scene& scene, const fs::path& dir, const RunOptions& opt
                                                             "and were removed (particles_out.csv)",
                                                             s.through_walls)});
     if (s.fluid.size()) {
-      const double listed = static_cast<double>(s.fluid_fluid.offset.back() + s.fluid_walls.offset.back());
+      const double listed = static_cast<double>(s.fluid_fluid.entries() + s.fluid_walls.entries());
       summary.notes.push_back(
           {"neighbour_list",
            fmt::format("{:.1f} listed neighbours per fluid particle (support + skin {:.3g} m), {} bytes of lists",

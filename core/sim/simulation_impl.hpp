@@ -56,6 +56,10 @@ Simulation<D>::Simulation(const Scene& scene) : scene_(scene) {
   model_.integrator = reg.build<std::shared_ptr<Integrator<D>>>("integrator", r["integrator"], ctx);
   model_.time_step = reg.build<std::shared_ptr<TimeStepControl<D>>>("time_step", r["time_step"], ctx);
   support_ = kernel_support(model_.kernel);
+  // dr/dt is an array of its own only with XSPH; walls never move by it.
+  s_.fluid.use_transport_velocity(model_.xsph.eps != 0.0);
+  s_.walls.use_transport_velocity(false);
+  s_.lost.use_transport_velocity(false);
   if (!scene.measurements.forces.empty() &&
       (!model_.boundary->walls_in_pairs() || model_.riemann.scheme != RiemannSettings::Scheme::none))
     throw SceneError({SceneIssue{scene.file, 0, 0, "measurements.forces",
@@ -389,7 +393,7 @@ void Simulation<D>::sort_neighbours() {
   double vmax2 = 0, amax2 = 0;
 #pragma omp parallel for schedule(static) reduction(max : vmax2, amax2)
   for (long i = 0; i < n_fluid; ++i) {
-    vmax2 = std::max({vmax2, f.v[i].squaredNorm(), f.drdt[i].squaredNorm()});
+    vmax2 = std::max({vmax2, f.v[i].squaredNorm(), f.transport(static_cast<std::size_t>(i)).squaredNorm()});
     amax2 = std::max(amax2, f.dvdt[i].squaredNorm());
   }
   // Step skin: twice the largest displacement a particle can make in the coming step
@@ -434,8 +438,7 @@ void Simulation<D>::sort_neighbours() {
   const bool in_pairs = model_.boundary->walls_in_pairs();
   NeighbourList& to_walls = in_pairs ? s_.fluid_walls : s_.fluid_repulsive;
   NeighbourList& no_walls = in_pairs ? s_.fluid_repulsive : s_.fluid_walls;
-  no_walls.offset.assign(f.size() + 1, 0);
-  no_walls.index.clear();
+  no_walls.clear();  // no list, no memory: every range empty
   fluid_r_built_.clear();
   wall_r_built_.clear();
   if (!periodic) {
@@ -648,7 +651,7 @@ void put_set(io::ByteWriter& w, const ParticleSet<D>& p) {
   w.put_vector(p.m);
   w.put_vector(p.id);
   put_vecs<D>(w, p.dvdt);
-  put_vecs<D>(w, p.drdt);
+  put_vecs<D>(w, p.drdt);  // empty without a transport velocity
   w.put_vector(p.drhodt);
   w.put<std::uint64_t>(p.extra.size());
   for (std::size_t k = 0; k < p.extra.size(); ++k) {
@@ -661,6 +664,7 @@ void put_set(io::ByteWriter& w, const ParticleSet<D>& p) {
 template <int D>
 void get_set(io::ByteReader& r, ParticleSet<D>& p, const char* what) {
   ParticleSet<D> q;
+  q.transport_velocity = p.transport_velocity;
   q.r = get_vecs<D>(r);
   q.v = get_vecs<D>(r);
   q.rho = r.get_vector<double>();
@@ -678,8 +682,12 @@ void get_set(io::ByteReader& r, ParticleSet<D>& p, const char* what) {
     q.extra.push_back(r.get_vector<double>());
   }
   const std::size_t n = q.r.size();
+  if (!q.transport_velocity) VecArray<D>().swap(q.drdt);  // an older checkpoint's copy of v
+  if (q.drdt.size() != (q.transport_velocity ? n : 0))
+    throw std::runtime_error(fmt::format("checkpoint: the {} have {} transport velocity (another physics?)", what,
+                                         q.transport_velocity ? "no" : "a"));
   bool sizes = q.v.size() == n && q.rho.size() == n && q.p.size() == n && q.c.size() == n && q.p_rho2.size() == n &&
-               q.m.size() == n && q.id.size() == n && q.dvdt.size() == n && q.drdt.size() == n && q.drhodt.size() == n;
+               q.m.size() == n && q.id.size() == n && q.dvdt.size() == n && q.drhodt.size() == n;
   for (const auto& e : q.extra) sizes = sizes && e.size() == n;
   if (!sizes) throw std::runtime_error(fmt::format("checkpoint: the {} arrays differ in length", what));
   for (std::size_t k = 0; k < p.extra_names.size(); ++k)
@@ -892,11 +900,11 @@ double Simulation<D>::min_spacing() const {
 #pragma omp parallel for schedule(static) reduction(min : min2)
   for (long i = 0; i < n; ++i) {
     for (std::uint32_t q = s_.fluid_fluid.begin(i), e = s_.fluid_fluid.end(i); q < e; ++q)
-      if (s_.fluid_fluid.index[q] != static_cast<std::uint32_t>(i))
-        min2 = std::min(min2, (s_.fluid.r[i] - s_.fluid.r[s_.fluid_fluid.index[q]]).squaredNorm());
+      if (const std::uint32_t j = s_.fluid_fluid.at(i, q); j != static_cast<std::uint32_t>(i))
+        min2 = std::min(min2, (s_.fluid.r[i] - s_.fluid.r[j]).squaredNorm());
     for (const NeighbourList* l : {&s_.fluid_walls, &s_.fluid_repulsive})
       for (std::uint32_t q = l->begin(i), e = l->end(i); q < e; ++q)
-        min2 = std::min(min2, (s_.fluid.r[i] - s_.walls.r[l->index[q]]).squaredNorm());
+        min2 = std::min(min2, (s_.fluid.r[i] - s_.walls.r[l->at(i, q)]).squaredNorm());
   }
   return std::sqrt(min2);
 }

@@ -143,7 +143,7 @@ double kernel_sum(const K& k, const Vec<D>& ri, std::size_t i, const ParticleSet
                   Weight weight) {
   double sum = 0;
   for (std::uint32_t q = list.begin(i), q_end = list.end(i); q < q_end; ++q) {
-    const std::uint32_t j = list.index[q];
+    const std::uint32_t j = list.at(i, q);
     const double r2 = (ri - set.r[j]).squaredNorm();
     if (r2 < k.support2) sum += weight(j) * k.w(std::sqrt(r2));
   }

@@ -22,7 +22,7 @@ void add_repulsion(State<D>& s, Force force) {
     const auto a = static_cast<std::size_t>(i);
     if (list.begin(a) == list.end(a)) continue;  // no wall within reach: dv/dt unchanged
     Vec<D> acc = Vec<D>::Zero();
-    for (std::uint32_t q = list.begin(a), e = list.end(a); q < e; ++q) acc += force(a, list.index[q]);
+    for (std::uint32_t q = list.begin(a), e = list.end(a); q < e; ++q) acc += force(a, list.at(a, q));
     f.dvdt[a] += acc;
     max_acc2 = std::max(max_acc2, f.dvdt[a].squaredNorm());
   }

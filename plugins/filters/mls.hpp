@@ -54,7 +54,7 @@ class MlsFilter final : public DensityFilter<D> {
       double shep_num = 0, shep_den = 0;
       auto accumulate = [&](const ParticleSet<D>& set, const NeighbourList& list) {
         for (std::uint32_t q = list.begin(i), q_end = list.end(i); q < q_end; ++q) {
-          const std::uint32_t j = list.index[q];
+          const std::uint32_t j = list.at(i, q);
           const Vec<D> d = (ri - set.r[j]) * inv_h;
           const double r = d.norm() * k.h;
           if (r >= k.support) continue;
@@ -75,7 +75,7 @@ class MlsFilter final : public DensityFilter<D> {
         double rho = 0;
         auto correct = [&](const ParticleSet<D>& set, const NeighbourList& list) {
           for (std::uint32_t q = list.begin(i), q_end = list.end(i); q < q_end; ++q) {
-            const std::uint32_t j = list.index[q];
+            const std::uint32_t j = list.at(i, q);
             const Vec<D> d = (ri - set.r[j]) * inv_h;
             const double r = d.norm() * k.h;
             if (r >= k.support) continue;

@@ -34,7 +34,7 @@ class ShepardFilter final : public DensityFilter<D> {
       double num = 0, den = 0;
       auto accumulate = [&](const ParticleSet<D>& set, const NeighbourList& list) {
         for (std::uint32_t q = list.begin(i), q_end = list.end(i); q < q_end; ++q) {
-          const std::uint32_t j = list.index[q];
+          const std::uint32_t j = list.at(i, q);
           const double r = (ri - set.r[j]).norm();
           if (r >= k.support) continue;
           const double W = k.w(r);

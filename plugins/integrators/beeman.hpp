@@ -45,11 +45,13 @@ class Beeman final : public Integrator<D> {
 
     const auto n = static_cast<long>(f.size());
     const double dt2_6 = dt * dt / 6.0, half = 0.5 * dt;
+    // dr/dt is drdt, or (no XSPH) v as the rates were evaluated: read before v moves on.
+    const Vec<D>* drdt = f.transport_velocity ? f.drdt.data() : f.v.data();
     for (int d = 0; d < D; ++d) {
       const std::vector<double>& prev = f.extra[a_prev_[d]];
 #pragma omp parallel for schedule(static)
       for (long i = 0; i < n; ++i) {
-        f.r[i][d] = start_.r[i][d] + dt * f.drdt[i][d] + dt2_6 * (4.0 * a_now_[i][d] - prev[i]);
+        f.r[i][d] = start_.r[i][d] + dt * drdt[i][d] + dt2_6 * (4.0 * a_now_[i][d] - prev[i]);
         f.v[i][d] = start_.v[i][d] + half * (3.0 * a_now_[i][d] - prev[i]);
       }
     }

@@ -32,9 +32,11 @@ class PredictorCorrector final : public Integrator<D> {
     ParticleSet<D>& f = s.fluid;
     ParticleSet<D>& w = s.walls;
     const auto n = static_cast<long>(f.size());
+    // dr/dt is drdt, or (no XSPH) v as the rates were evaluated: read before v moves on.
+    const Vec<D>* drdt = f.transport_velocity ? f.drdt.data() : f.v.data();
 #pragma omp parallel for schedule(static)
     for (long i = 0; i < n; ++i) {
-      f.r[i] = start_.r[i] + tau * f.drdt[i];
+      f.r[i] = start_.r[i] + tau * drdt[i];
       f.v[i] = start_.v[i] + tau * f.dvdt[i];
       f.rho[i] = start_.rho[i] + tau * f.drhodt[i];
     }

@@ -29,9 +29,11 @@ class Symplectic final : public Integrator<D> {
 
     stepper.rhs(s);
     const double half = 0.5 * dt;
+    // dr/dt is drdt, or (no XSPH) v as the rates were evaluated: read before v moves on.
+    const Vec<D>* drdt = f.transport_velocity ? f.drdt.data() : f.v.data();
 #pragma omp parallel for schedule(static)
     for (long i = 0; i < n; ++i) {
-      f.r[i] += half * f.drdt[i];
+      f.r[i] += half * drdt[i];
       f.v[i] = start_.v[i] + half * f.dvdt[i];
       f.rho[i] = start_.rho[i] + half * f.drhodt[i];
     }
@@ -40,11 +42,13 @@ class Symplectic final : public Integrator<D> {
     stepper.derive(s);
 
     stepper.rhs(s);
+    // The XSPH part of dr/dt (drdt - v at the half step, none without it) rides on the new velocity.
+    const bool xsph = f.transport_velocity;
 #pragma omp parallel for schedule(static)
     for (long i = 0; i < n; ++i) {
       const Vec<D> v_half = f.v[i];
       f.v[i] = start_.v[i] + dt * f.dvdt[i];
-      f.r[i] += half * (f.v[i] + (f.drdt[i] - v_half));
+      f.r[i] += half * (f.v[i] + (xsph ? Vec<D>(f.drdt[i] - v_half) : Vec<D>::Zero()));
       const double eps = -dt * f.drhodt[i] / f.rho[i];
       f.rho[i] = start_.rho[i] * (2.0 - eps) / (2.0 + eps);
     }

@@ -32,6 +32,10 @@ class Verlet final : public Integrator<D> {
     const auto nw = static_cast<long>(w.size());
     const double half_dt2 = 0.5 * dt * dt;
     const double tau = euler ? dt : 2.0 * dt;  // rate factor from the base value
+    // Positions first: dr/dt is drdt, or (no XSPH) v as the rates were evaluated.
+    const Vec<D>* drdt = f.transport_velocity ? f.drdt.data() : f.v.data();
+#pragma omp parallel for schedule(static)
+    for (long i = 0; i < n; ++i) f.r[i] += dt * drdt[i] + half_dt2 * f.dvdt[i];
     for (int d = 0; d < D; ++d) {
       std::vector<double>& prev = f.extra[v_prev_[d]];
 #pragma omp parallel for schedule(static)
@@ -42,8 +46,6 @@ class Verlet final : public Integrator<D> {
         f.v[i][d] = base + tau * f.dvdt[i][d];
       }
     }
-#pragma omp parallel for schedule(static)
-    for (long i = 0; i < n; ++i) f.r[i] += dt * f.drdt[i] + half_dt2 * f.dvdt[i];
     advance(f.rho, f.drhodt, f.extra[rho_prev_], n, euler, tau);
     advance(w.rho, w.drhodt, w.extra[wall_rho_prev_], nw, euler, tau);
     for (std::size_t k = 0; k < s.evolved.size(); ++k)

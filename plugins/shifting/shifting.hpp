@@ -126,7 +126,7 @@ class FickianShifting final : public ParticleShifting<D> {
       bool wall_near = false;
       auto add = [&](const ParticleSet<D>& set, const NeighbourList& list, bool walls) {
         for (std::uint32_t q = list.begin(i), e = list.end(i); q < e; ++q) {
-          const std::uint32_t j = list.index[q];
+          const std::uint32_t j = list.at(i, q);
           const Vec<D> dr = ri - set.r[j];
           const double r2 = dr.squaredNorm();
           if (r2 >= support2 || r2 == 0.0) continue;
@@ -172,7 +172,7 @@ class FickianShifting final : public ParticleShifting<D> {
       bool near_surface = false;
       const NeighbourList& list = s.fluid_fluid;
       for (std::uint32_t q = list.begin(i), e = list.end(i); q < e; ++q) {
-        const std::uint32_t j = list.index[q];
+        const std::uint32_t j = list.at(i, q);
         const double r2 = (ri - f.r[j]).squaredNorm();
         if (r2 >= support2 || r2 == 0.0) continue;
         if (div_[j] >= threshold_) continue;
