@@ -51,11 +51,11 @@ void print_plugins(const sph::Registry& reg, const std::string& only) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  // Particle arrays and neighbour lists of 128 KiB and more straight from the system and
+  // Particle arrays and neighbour lists of 32 KiB and more straight from the system and
   // back to it when freed. glibc's default threshold rises to the largest block freed (up
   // to 32 MiB), after which a sort's freed scratch and old lists stay resident in the heap:
-  // about 35 bytes per particle at 100k particles (docs/performance.md).
-  mallopt(M_MMAP_THRESHOLD, 128 * 1024);
+  // about 35 bytes per particle at 100k particles, 20 at 5k (docs/performance.md).
+  mallopt(M_MMAP_THRESHOLD, 32 * 1024);
   CLI::App app{"sph: weakly-compressible SPH for free-surface flows (dam breaks)"};
   app.require_subcommand(1);
 
