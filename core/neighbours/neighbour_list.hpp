@@ -83,7 +83,7 @@ std::uint32_t count_within(const double* x, const double* set, const std::uint32
   return count;
 }
 
-// Entries sized exactly (no growth by doubling), kPadding zeros past `total`.
+// Entries sized to their length plus 3% (no growth by doubling), kPadding zeros past `total`.
 template <class T>
 void size_entries(std::vector<T>& v, std::size_t total) {
   const std::size_t n = total + NeighbourList::kPadding;
