@@ -307,14 +307,12 @@ void fluid_pass(State<D>& s, const K& k, const V& visc, const Diff& diff, const 
       else
         add_pairs<D, K, V, Diff, Tens, kCorrected, true, false>(k, visc, diff, tens, inv_wdp, ui, a, fluid, list, nf);
       add_pairs<D, K, V, Diff, Tens, kCorrected, false, false>(k, visc, diff, tens, inv_wdp, ui, a, walls, fw + wb, nw);
-      Vec<D> acc, drdt;
-      for (int d = 0; d < D; ++d) {
-        acc[d] = a.acc[d] + g[d];
-        drdt[d] = xsph ? f.v[i][d] + eps * a.xs[d] : f.v[i][d];
-      }
+      Vec<D> acc;
+      for (int d = 0; d < D; ++d) acc[d] = a.acc[d] + g[d];
       f.drhodt[i] = a.drho;
       f.dvdt[i] = acc;
-      if (transport) f.drdt[i] = drdt;
+      if (transport)
+        for (int d = 0; d < D; ++d) f.drdt[i][d] = xsph ? f.v[i][d] + eps * a.xs[d] : f.v[i][d];
       max_mu = std::max(max_mu, a.mu);
       max_acc2 = std::max(max_acc2, acc.squaredNorm());
     }

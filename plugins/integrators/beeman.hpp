@@ -45,8 +45,7 @@ class Beeman final : public Integrator<D> {
 
     const auto n = static_cast<long>(f.size());
     const double dt2_6 = dt * dt / 6.0, half = 0.5 * dt;
-    // dr/dt is drdt, or (no XSPH) v as the rates were evaluated: read before v moves on.
-    const Vec<D>* drdt = f.transport_velocity ? f.drdt.data() : f.v.data();
+    const Vec<D>* drdt = f.transport_rates();  // read before v moves on
     for (int d = 0; d < D; ++d) {
       const std::vector<double>& prev = f.extra[a_prev_[d]];
 #pragma omp parallel for schedule(static)

@@ -32,8 +32,7 @@ class PredictorCorrector final : public Integrator<D> {
     ParticleSet<D>& f = s.fluid;
     ParticleSet<D>& w = s.walls;
     const auto n = static_cast<long>(f.size());
-    // dr/dt is drdt, or (no XSPH) v as the rates were evaluated: read before v moves on.
-    const Vec<D>* drdt = f.transport_velocity ? f.drdt.data() : f.v.data();
+    const Vec<D>* drdt = f.transport_rates();  // read before v moves on
 #pragma omp parallel for schedule(static)
     for (long i = 0; i < n; ++i) {
       f.r[i] = start_.r[i] + tau * drdt[i];

@@ -29,8 +29,7 @@ class Symplectic final : public Integrator<D> {
 
     stepper.rhs(s);
     const double half = 0.5 * dt;
-    // dr/dt is drdt, or (no XSPH) v as the rates were evaluated: read before v moves on.
-    const Vec<D>* drdt = f.transport_velocity ? f.drdt.data() : f.v.data();
+    const Vec<D>* drdt = f.transport_rates();  // read before v moves on
 #pragma omp parallel for schedule(static)
     for (long i = 0; i < n; ++i) {
       f.r[i] += half * drdt[i];

@@ -32,8 +32,8 @@ class Verlet final : public Integrator<D> {
     const auto nw = static_cast<long>(w.size());
     const double half_dt2 = 0.5 * dt * dt;
     const double tau = euler ? dt : 2.0 * dt;  // rate factor from the base value
-    // Positions first: dr/dt is drdt, or (no XSPH) v as the rates were evaluated.
-    const Vec<D>* drdt = f.transport_velocity ? f.drdt.data() : f.v.data();
+    // Positions first: dr/dt may be v as the rates were evaluated.
+    const Vec<D>* drdt = f.transport_rates();
 #pragma omp parallel for schedule(static)
     for (long i = 0; i < n; ++i) f.r[i] += dt * drdt[i] + half_dt2 * f.dvdt[i];
     for (int d = 0; d < D; ++d) {
