@@ -1,6 +1,8 @@
 # Lobovsky et al. (2014), H = 300 mm, released as the experiment released it: by lifting
 # a gate (issue 9). Everything as configs/lobovsky_h300.yaml (which says where the geometry,
-# sensors and data come from) but for the gate and the time origin.
+# sensors and data come from) but for the gate, the time origin and the resolution: dx = 3 mm
+# (H/100; probes h = 3.9 mm off the wall), against which docs/validation.md compares it with
+# the instant release at the same dx.
 # Gate: a plate two rows thick in front of the column (outer particle rows at x = 0.6015
 # and 0.6045 m, so its surface is the column's face at x = 0.6 m), from the floor's surface
 # to z = 0.35 m, rising at 1.5 m/s from t = 0 until it has risen 0.45 m (stop = 0.3 s).

@@ -41,9 +41,16 @@ _box = ["end_time=3.1", "output.interval=1.0", "output.frame_times=[0.49,1.59,3.
 # in the alpha = 0 run), so the density bound is lifted too.
 _w15 = ["physics.boundary.density_every=15", "health.max_through_walls=-1", "health.max_density_deviation=0.9"]
 KO_L = 0.146  # m, Koshizuka & Oka's column width
+FRONT_SCENES = ["martin_moyce_2to1", "martin_moyce_square", "koshizuka_oka"]
+FRONT_ALPHAS = [0.1, 0.3]  # besides the scheme's 0.02; 0.3 is the thesis' box-case value
 KO_RESOLUTIONS = [25, 50, 100]  # L / dx; 50 is the scene's
 
-GATE_RUNS = ["lobovsky_h300", "lobovsky_h300_gate", "lobovsky_h300_gate_slow"]  # --section gate
+# Lobovsky: the scene's H/150 (the recommended resolution for the impact pressures) and H/100
+# (the resolution study of the first impact, and the gate section's instant release: the
+# gate scene is at H/100).
+LOBOVSKY_H = 0.3  # m
+LOBOVSKY_RESOLUTIONS = [100, 120, 150]  # H / dx; 150 is the scene's
+GATE_RUNS = ["lobovsky_h300_dx100", "lobovsky_h300_gate", "lobovsky_h300_gate_slow"]  # --section gate
 SPHERIC_2D_DX = [0.02, 0.01, 0.005]  # m: the 2D section's resolution study (0.02 m: the 3D case's dx)
 
 
@@ -61,6 +68,14 @@ def spheric_2d_sets(dx):
         f"geometry.solids[0].max={fmt_vec([0.8245 - half, 0.16 - half])}",
         f"measurements.probes[0].position={fmt_vec([0.8245 + 1.3 * dx, 0.021])}",
     ]
+
+
+def lobovsky_sets(dx):
+    """--set overrides for configs/lobovsky_h300.yaml at dx: the column and tank by
+    column_sets() and the four probes h = 1.3 dx off the downstream wall (x = 1.61 m)."""
+    probes = [f"measurements.probes[{k}].position={fmt_vec([1.61 - 1.3 * dx, z])}"
+              for k, z in enumerate((0.003, 0.015, 0.03, 0.08))]
+    return column_sets(dx, 0.6, LOBOVSKY_H, 1.61, 0.6) + probes
 
 
 # What else might move the 2D section's front, at dx = 10 mm: (name, overrides, label).
@@ -84,11 +99,22 @@ RUNS = [
         about=f"K&O, L/dx = {n} (resolution study)")
     for n in KO_RESOLUTIONS if n != 50
 ] + [
+    # The fronts' sensitivity to the artificial viscosity (docs/validation.md, fronts): the
+    # same scenes with alpha raised from the scheme's 0.02.
+    Run(f"{scene}_alpha{a:g}", f"configs/{scene}.yaml", [f"physics.viscosity.alpha={a:g}"],
+        about=f"{scene} with alpha = {a:g} (the fronts' sensitivity)")
+    for scene in FRONT_SCENES for a in FRONT_ALPHAS
+] + [
     Run(f"cruchaga_g{g}_a{a}", f"configs/cruchaga_g{g}.yaml", [f"physics.viscosity.alpha={a / 10:g}"],
         about=f"thesis tank 1, geometry {g}, alpha = {a / 10:g}")
     for g in (1, 2) for a in (2, 3)
 ] + [
-    Run("lobovsky_h300", "configs/lobovsky_h300.yaml", about="Lobovsky H = 300 mm, H/dx = 100"),
+    Run("lobovsky_h300", "configs/lobovsky_h300.yaml", about="Lobovsky H = 300 mm, H/dx = 150"),
+] + [
+    Run(f"lobovsky_h300_dx{n}", "configs/lobovsky_h300.yaml", lobovsky_sets(LOBOVSKY_H / n),
+        about=f"the same at H/dx = {n} (resolution" + ("; the gate section's instant release)" if n == 100 else ")"))
+    for n in LOBOVSKY_RESOLUTIONS if n != 150
+] + [
     Run("lobovsky_h300_a01", "configs/lobovsky_h300.yaml",
         ["physics.viscosity.alpha=0.1", "end_time=0.45", "output.series_interval=0.001"],
         about="the same with the thesis' alpha = 0.1 (table 6.4)"),

@@ -154,6 +154,24 @@ def fronts(args, md):
         decorate(ax, tlabel, "Z = x_front / a" if "Koshizuka" not in label else "Z = x_front / L", label, None)
     axes[0].legend(fontsize=7)
     png = savefig(fig, args, "fronts.png")
+    halves = []
+    for run, refname, a, tscale, label, _ in cases.FRONT_DATA:
+        d, err = front_errors(args, run, refname, a, tscale)
+        e, half = 100 * err["front_joined"], len(d["T"]) // 2
+        halves.append((label, np.mean(e[:half]), np.mean(e[half:])))
+    alphas = [0.02] + cases.FRONT_ALPHAS
+    alpha_rows = []
+    for run, refname, a, tscale, label, _ in cases.FRONT_DATA:
+        cells = []
+        for al in alphas:
+            name = run if al == 0.02 else f"{run}_alpha{al:g}"
+            e = 100 * front_errors(args, name, refname, a, tscale)[1]["front_joined"]
+            cells.append(f"{np.mean(e):+.1f}%, worst {np.max(np.abs(e)):.1f}%")
+        alpha_rows.append(f"| {label} | " + " | ".join(cells) + " |")
+
+    def nu_art(alpha):  # Monaghan's equivalent viscosity in 2D, the Martin & Moyce square scene
+        a = 0.05715
+        return alpha * 1.3 * (a / 40) * 20 * math.sqrt(G * a) / 8
     md += [
         "## Fronts of the classic collapses",
         "",
@@ -171,8 +189,26 @@ def fronts(args, md):
         f"SPH runs ahead of the experiments. Martin & Moyce burst a paper diaphragm, which frees the column over "
         f"a few milliseconds: the one delay that best fits both Martin & Moyce data sets together is "
         f"**{1000 * delay:.1f} ms** (column 'worst, delayed': every data set with that delay, fitted once, "
-        f"not per case). The early points (T < 1.5) carry the largest errors: the release is where the "
-        f"experiment and the model differ most; the front speed afterwards agrees better.",
+        f"not per case). Mean error over the first and the second half of each record: "
+        + "; ".join(f"{label} {early:+.1f}% and {late:+.1f}%" for label, early, late in halves)
+        + ". Where the second half's error is the larger, the front runs faster than the experiment's all along "
+        "its record, which a delay at the release does not mend.",
+        "",
+        "**How much the artificial viscosity slows the fronts.** The same scenes with alpha raised from the "
+        "scheme's 0.02 (mean and worst error, as above):",
+        "",
+        "| data set | " + " | ".join(f"alpha = {a:g}" for a in alphas) + " |",
+        "|---|" + "---|" * len(alphas),
+    ] + alpha_rows + [
+        "",
+        "With dynamic boundary particles the artificial viscosity acts between the fluid and the floor's "
+        "particles too, so raising alpha brakes the tongue on the floor as well as inside the fluid. Its "
+        f"equivalent kinematic viscosity, alpha h c0 / 8 in 2D, is {nu_art(0.02):.1e} m^2/s at alpha = 0.02 and "
+        f"{nu_art(0.3):.1e} m^2/s at 0.3 in the Martin & Moyce square scene (h = 1.3 a/40, c0 = 20 sqrt(g a)), "
+        "against water's 1e-6: a numerical friction that scales with h, not a model of the experiment's "
+        "floor, so the recommended scheme keeps 0.02 and the fronts' target is reported missed rather than "
+        "met by choosing alpha. What the model leaves out and the experiments have: the no-slip floor's "
+        "boundary layer (below this resolution), the air, and the diaphragm's release.",
         "",
     ]
     return results, delay
@@ -282,7 +318,7 @@ def gate(args, md):
     """The Lobovsky tank released at once and by a gate at two speeds: fronts and sensor 2."""
     H = 0.3
     d = ref(args, "lobovsky_2014_H300_sensor2_percentiles.csv")
-    runs = [("lobovsky_h300", "instant release", "k-"), ("lobovsky_h300_gate", "gate at 1.5 m/s", "C3-"),
+    runs = [("lobovsky_h300_dx100", "instant release", "k-"), ("lobovsky_h300_gate", "gate at 1.5 m/s", "C3-"),
             ("lobovsky_h300_gate_slow", "gate at 0.75 m/s", "C0-")]
     scale = 1000 * G * H
     dw = d["tstar"] < 3.5
@@ -321,9 +357,10 @@ def gate(args, md):
     md += [
         GATE_HEADING,
         "",
-        "configs/lobovsky_h300_gate.yaml: the Lobovsky scene above with the column held by a gate (a solid, "
-        "geometry.solids, two particle rows at the column's face) that rises from t = 0 at 1.5 m/s, and the same "
-        "at 0.75 m/s, against the instant release of configs/lobovsky_h300.yaml. The gate's speed in the "
+        "configs/lobovsky_h300_gate.yaml: the Lobovsky scene above at H/100 (dx = 3 mm) with the column held by a "
+        "gate (a solid, geometry.solids, two particle rows at the column's face) that rises from t = 0 at 1.5 m/s, "
+        "and the same at 0.75 m/s, against the instant release of configs/lobovsky_h300.yaml at the same dx "
+        "(run lobovsky_h300_dx100). The gate's speed in the "
         "experiment is not in ../shared/reference; 1.5 m/s clears the column within the Lauber & Hager (1998) "
         "criterion for an instant release (sqrt(2H/g) = 0.247 s), 0.75 m/s does not. Times in t sqrt(g/H), "
         "from the start of the release (the gate's start).",
@@ -399,12 +436,11 @@ def spheric(args, md):
     """SPHERIC test 2: the four gauges and eight pressures against the measurements."""
     run = "spheric_test2"
     s, sm = series(args, run), summary(args, run)
-    with open(os.path.join(args.results, run, "scene.resolved.yaml")) as f:
-        dx = next(float(line.split(":")[1]) for line in f if line.startswith("dx:"))
+    dx = scene_dx(args, run)
     d = ref(args, "spheric_test2_kleefsman_2005.csv")
     t_end = float(s["t"][-1])
     fig, axes = plt.subplots(2, 2, figsize=(12, 7))
-    arrivals, h_rows = {}, []
+    arrivals = {}
     for k, ax in enumerate(axes.flat, start=1):
         name = f"H{k}"
         ax.plot(d["t_s"], d[f"{name}_m"], "k-", lw=0.6, label="measured")
@@ -566,10 +602,19 @@ def replace_section(path, heading, lines, before):
         f.write("\n".join(text))
 
 
-def lobovsky(args, md):
-    H = 0.3
-    s, d, summ = series(args, "lobovsky_h300"), ref(args, "lobovsky_2014_H300_sensor2_percentiles.csv"), summary(
-        args, "lobovsky_h300")
+def scene_dx(args, run):
+    """The particle spacing dx (m) the run used, from its scene.resolved.yaml."""
+    with open(os.path.join(args.results, run, "scene.resolved.yaml")) as f:
+        for line in f:
+            if line.startswith("dx:"):
+                return float(line.split(":", 1)[1])
+    raise SystemExit(f"validate: no dx in {run}/scene.resolved.yaml")
+
+
+def sensor2_impact(args, run, d):
+    """Sensor 2's first impact in `run` against the measured curves `d` (p in rho g H)."""
+    H = cases.LOBOVSKY_H
+    s = series(args, run)
     tstar = s["t"] * math.sqrt(G / H)
     scale = 1000 * G * H
     # A probe reports NaN while no fluid is within its support: the wall is dry, p = 0.
@@ -577,47 +622,65 @@ def lobovsky(args, md):
                 for k in ("sensor1", "sensor2", "sensor3", "sensor4")}
     window = tstar < 3.5  # the first impact
     i = int(np.argmax(np.where(window, filtered["sensor2"], -np.inf)))
-    peak_t, peak_p = tstar[i], filtered["sensor2"][i]
+    r = {"s": s, "tstar": tstar, "filtered": filtered, "peak_t": tstar[i], "peak_p": filtered["sensor2"][i]}
     dw = d["tstar"] < 3.5
-    med_i = int(np.argmax(np.where(dw, d["median"], -np.inf)))
-    med_t = d["tstar"][med_i]
-    lo_peak, hi_peak = np.max(d["p2_5"][dw]), np.max(d["p97_5"][dw])
-    time_err = 100 * (peak_t - med_t) / med_t
-    time_ok = abs(time_err) <= 5
-    value_ok = 0.8 * lo_peak <= peak_p <= 1.2 * hi_peak
-    wet = tstar[np.argmax(np.isfinite(s["p_sensor2"]))]
-    # The signal from 2 ms after the maximum: without the water-hammer spike of the tip's
-    # first contact (rho c0 u over about a millisecond), for the explanation only.
-    later = window & (tstar > peak_t + 2e-3 * math.sqrt(G / H))
-    j = int(np.argmax(np.where(later, filtered["sensor2"], -np.inf)))
-    late_t, late_p = tstar[j], filtered["sensor2"][j]
+    r["med_t"] = d["tstar"][int(np.argmax(np.where(dw, d["median"], -np.inf)))]
+    r["lo_peak"], r["hi_peak"] = np.max(d["p2_5"][dw]), np.max(d["p97_5"][dw])
+    r["time_err"] = 100 * (r["peak_t"] - r["med_t"]) / r["med_t"]
+    r["time_ok"] = abs(r["time_err"]) <= 5
+    r["value_ok"] = 0.8 * r["lo_peak"] <= r["peak_p"] <= 1.2 * r["hi_peak"]
+    r["wet"] = tstar[np.argmax(np.isfinite(s["p_sensor2"]))]
+    r["raw_peak"] = np.nanmax(np.where(window, s["p_sensor2"], np.nan)) / scale
+    r["low"] = np.min(np.where(window, filtered["sensor2"], np.inf))
+    r["dx"] = scene_dx(args, run)
+    r["summary"] = summary(args, run)
+    return r
+
+
+def lobovsky(args, md):
+    H = cases.LOBOVSKY_H
+    d = ref(args, "lobovsky_2014_H300_sensor2_percentiles.csv")
+    r = sensor2_impact(args, "lobovsky_h300", d)
+    studies = [r if n == 150 else sensor2_impact(args, f"lobovsky_h300_dx{n}", d) for n in cases.LOBOVSKY_RESOLUTIONS]
+    s, tstar, filtered, summ = r["s"], r["tstar"], r["filtered"], r["summary"]
+    peak_t, peak_p, med_t = r["peak_t"], r["peak_p"], r["med_t"]
+    lo_peak, hi_peak, time_err, time_ok, value_ok = r["lo_peak"], r["hi_peak"], r["time_err"], r["time_ok"], r["value_ok"]
     rise = d["tstar"][np.argmax(d["median"] > 0.2)]
-    raw_peak = np.nanmax(np.where(window, s["p_sensor2"], np.nan)) / scale
+    dx = r["dx"]
 
     fig, (ax1, ax2, ax3) = plt.subplots(1, 3, figsize=(15, 4))
     ax1.fill_between(d["tstar"], d["p2_5"], d["p97_5"], color="0.8", label="experiment, 2.5-97.5%")
     ax1.plot(d["tstar"], d["median"], "k-", lw=0.8, label="experiment, median")
-    ax1.plot(tstar, filtered["sensor2"], "C3-", lw=1.2, label="SPH, 1 ms filter")
+    for x, style in zip(studies[:-1], ("C0-", "C2-")):
+        ax1.plot(x["tstar"], x["filtered"]["sensor2"], style, lw=0.8, label=f"SPH, H/{H / x['dx']:.0f}, 1 ms filter")
+    ax1.plot(tstar, filtered["sensor2"], "C3-", lw=1.2, label=f"SPH, H/{H / dx:.0f}, 1 ms filter")
     ax1.plot([peak_t], [peak_p], "C3o", ms=5)
     ax1.set_xlim(1.5, min(tstar.max(), d["tstar"].max()))
     decorate(ax1, "t sqrt(g/H)", "p / (rho g H)", "Lobovsky H = 300 mm, sensor 2 (15 mm)")
     for k, z in (("sensor1", 3), ("sensor2", 15), ("sensor3", 30), ("sensor4", 80)):
         ax2.plot(tstar, filtered[k], lw=1, label=f"{k}, {z} mm")
     ax2.set_xlim(1.5, tstar.max())
-    decorate(ax2, "t sqrt(g/H)", "p / (rho g H), 1 ms filter", "SPH, the four sensors")
+    decorate(ax2, "t sqrt(g/H)", "p / (rho g H), 1 ms filter", f"SPH, the four sensors, H/{H / dx:.0f}")
     ax3.plot(tstar, s["F_downstream_wall_x"], "C0-", lw=1, label="SPH, x component")
     ax3.axhline(0.5 * 1000 * G * H ** 2, color="k", ls=":", lw=1, label="scale: 1/2 rho g H^2")
     ax3.set_xlim(1.5, tstar.max())
     decorate(ax3, "t sqrt(g/H)", "force on the downstream wall (N per m)")
     png = savefig(fig, args, "lobovsky_sensors.png")
+
+    def res_row(x):
+        sm = x["summary"]
+        return (f"| H/{H / x['dx']:.0f} ({x['dx'] * 1000:g} mm) | {sm['fluid_particles']} | {sm['steps']} | "
+                f"{sm['wall_seconds']:.0f} | {x['peak_t']:.3f} ({x['time_err']:+.1f}%) | {x['peak_p']:.2f} | "
+                f"{x['raw_peak']:.1f} | {x['low']:.2f} | {'yes' if x['time_ok'] and x['value_ok'] else 'no'} |")
+
     md += [
         "## Lobovsky et al. (2014), H = 300 mm: impact pressure",
         "",
-        f"configs/lobovsky_h300.yaml, dx = H/100 = 3 mm ({summ['fluid_particles']} fluid particles), "
-        f"{summ['steps']} steps to t = {summ['t']:.2f} s in {summ['wall_seconds']:.0f} s on "
-        f"{summ['threads']} threads. Probes h = 3.9 mm off the wall surface (the scene says why); a probe "
-        "reports NaN while it has no fluid within its support, read here as p = 0 (a dry wall); the signal is "
-        "averaged over the past 1 ms like a sensor.",
+        f"configs/lobovsky_h300.yaml, dx = H/{H / dx:.0f} = {dx * 1000:g} mm ({summ['fluid_particles']} fluid "
+        f"particles), {summ['steps']} steps to t = {summ['t']:.2f} s in {summ['wall_seconds']:.0f} s on "
+        f"{summ['threads']} threads. Probes h = 1.3 dx = {1.3 * dx * 1000:.1f} mm off the wall surface (the scene "
+        "says why); a probe reports NaN while it has no fluid within its support, read here as p = 0 (a dry "
+        "wall); the signal is averaged over the past 1 ms like a sensor.",
         "",
         f"![Lobovsky sensors]({png})",
         "",
@@ -628,20 +691,30 @@ def lobovsky(args, md):
         f"| peak p / (rho g H) | {lo_peak:.2f} (2.5%) to {hi_peak:.2f} (97.5%) | {peak_p:.2f} | "
         f"{0.8 * lo_peak:.2f} to {1.2 * hi_peak:.2f} | {'yes' if value_ok else 'no'} |",
         "",
-        f"The fluid reaches the probe (first fluid within its support) at t sqrt(g/H) = {wet:.3f}; the measured "
-        f"median first exceeds 0.2 rho g H at {rise:.3f}: the arrival agrees within "
-        f"{100 * abs(wet - rise) / rise:.1f}% although the scene releases the column at once and the experiment "
-        "lifted a gate. What misses is the shape of the first impact: the simulated maximum is a spike at the "
-        "first contact of the thin tip, a water hammer (its scale is rho c0 u, with c0 = 34 m/s in the scene) "
-        f"that lasts about a millisecond: the probe reads up to {raw_peak:.1f} rho g H before filtering, "
-        "and the 1 ms filter leaves a narrow spike. "
-        f"From 2 ms after that maximum on, the filtered signal peaks at {late_p:.2f} at t sqrt(g/H) = "
-        f"{late_t:.3f} ({100 * (late_t - med_t) / med_t:+.1f}% from the median's peak time), "
-        f"{'inside' if 0.8 * lo_peak <= late_p <= 1.2 * hi_peak else 'outside'} the target band; that number "
-        "is given for the explanation, the targets are judged on the whole signal above. "
-        "What limits it: the weakly compressible model (the spike scales with c0) and one resolution that fits "
-        "the 10-minute budget; the experiment's sensors, 4.2 mm across, and the air cushion soften the real "
-        "first contact.",
+        f"The first impact at {len(studies)} resolutions (the same scene, apps/validate/cases.py lobovsky_sets()); "
+        "peaks of the 1 ms average, and the largest unfiltered probe reading:",
+        "",
+        "| resolution | fluid particles | steps | wall time (s) | peak time, t sqrt(g/H) | peak p / (rho g H) | "
+        "unfiltered maximum | lowest p / (rho g H) | both targets |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ] + [res_row(x) for x in studies] + [
+        "",
+        f"The fluid reaches the probe (first fluid within its support) at t sqrt(g/H) = {r['wet']:.3f}; the "
+        f"measured median first exceeds 0.2 rho g H at {rise:.3f}: the arrival agrees within "
+        f"{100 * abs(r['wet'] - rise) / rise:.1f}% although the scene releases the column at once and the "
+        "experiment lifted a gate. The first contact of the thin tip with the wall is a water hammer (its scale "
+        f"is rho c0 u, with c0 = 20 sqrt(g H) = {20 * math.sqrt(G * H):.0f} m/s in the scene), brief against the "
+        "1 ms average: its unfiltered maximum is "
+        + ", ".join(f"{x['raw_peak']:.1f}" for x in studies) + " rho g H at "
+        + ", ".join(f"H/{H / x['dx']:.0f}" for x in studies) + ", and the averaged peak "
+        + ", ".join(f"{x['peak_p']:.2f}" for x in studies) + ": both fall as the particles get finer. The contact's tensile "
+        "rebound stays at every resolution (the averaged signal's lowest value, "
+        + ", ".join(f"{x['low']:.1f}" for x in studies) + " rho g H, a swing that a real sensor under an "
+        "air cushion does not show); its size varies with how the tongue's first particles meet the wall. "
+        "What limits it: the weakly "
+        "compressible model (the spike scales with c0; the real first contact is softened by the sensors' 4.2 mm "
+        f"faces and the air cushion) and the 10-minute budget, which H/{H / dx:.0f} fits on 2 cores "
+        f"({summ['wall_seconds']:.0f} s here).",
         "",
     ]
     return time_ok, value_ok, time_err, peak_p
@@ -833,7 +906,7 @@ def main():
         "alpha = 0.02, dynamic boundary particles (two rows), Verlet with an Euler step every 40, CFL 0.2; "
         "no density filter. The same settings in every case; the thesis' tables run with the thesis' alpha. "
         "Recommended resolutions: the column width over 40 to 50 (Martin & Moyce a/40, Koshizuka & Oka "
-        "L/50, Cruchaga 0.114 m/50) and H/100 for Lobovsky's impact pressures; the resolution study below "
+        "L/50, Cruchaga 0.114 m/50) and H/150 for Lobovsky's impact pressures; the resolution study below "
         "gives how much the fronts still change from L/50 to L/100.",
         "",
         "In the test suite, tests/test_validation_front.cpp runs Koshizuka & Oka at L/25 (a few seconds) and "
