@@ -45,9 +45,9 @@ FRONT_SCENES = ["martin_moyce_2to1", "martin_moyce_square", "koshizuka_oka"]
 FRONT_ALPHAS = [0.1, 0.3]  # besides the scheme's 0.02; 0.3 is the thesis' box-case value
 KO_RESOLUTIONS = [25, 50, 100]  # L / dx; 50 is the scene's
 
-# Lobovsky: the scene's H/150 (the recommended resolution for the impact pressures) and H/100
-# (the resolution study of the first impact, and the gate section's instant release: the
-# gate scene is at H/100).
+# Lobovsky: the scene's H/150 (the recommended resolution for the impact pressures), and
+# H/100 and H/120 for the first impact's resolution study; H/100 is also the gate
+# section's instant release (the gate scene is at H/100).
 LOBOVSKY_H = 0.3  # m
 LOBOVSKY_RESOLUTIONS = [100, 120, 150]  # H / dx; 150 is the scene's
 GATE_RUNS = ["lobovsky_h300_dx100", "lobovsky_h300_gate", "lobovsky_h300_gate_slow"]  # --section gate
