@@ -49,8 +49,16 @@ KO_RESOLUTIONS = [25, 50, 100]  # L / dx; 50 is the scene's
 # H/100 and H/120 for the first impact's resolution study; H/100 is also the gate
 # section's instant release (the gate scene is at H/100).
 LOBOVSKY_H = 0.3  # m
-LOBOVSKY_RESOLUTIONS = [100, 120, 150]  # H / dx; 150 is the scene's
-GATE_RUNS = ["lobovsky_h300_dx100", "lobovsky_h300_gate", "lobovsky_h300_gate_slow"]  # --section gate
+LOBOVSKY_RESOLUTIONS = [100, 120, 150]  # H / dx
+LOBOVSKY_SCENE_RESOLUTION = 150  # configs/lobovsky_h300.yaml's own
+
+
+def lobovsky_run(n):
+    """The run of configs/lobovsky_h300.yaml at H/dx = n."""
+    return "lobovsky_h300" if n == LOBOVSKY_SCENE_RESOLUTION else f"lobovsky_h300_dx{n}"
+
+
+GATE_RUNS = [lobovsky_run(100), "lobovsky_h300_gate", "lobovsky_h300_gate_slow"]  # --section gate
 SPHERIC_2D_DX = [0.02, 0.01, 0.005]  # m: the 2D section's resolution study (0.02 m: the 3D case's dx)
 
 
@@ -111,9 +119,9 @@ RUNS = [
 ] + [
     Run("lobovsky_h300", "configs/lobovsky_h300.yaml", about="Lobovsky H = 300 mm, H/dx = 150"),
 ] + [
-    Run(f"lobovsky_h300_dx{n}", "configs/lobovsky_h300.yaml", lobovsky_sets(LOBOVSKY_H / n),
+    Run(lobovsky_run(n), "configs/lobovsky_h300.yaml", lobovsky_sets(LOBOVSKY_H / n),
         about=f"the same at H/dx = {n} (resolution" + ("; the gate section's instant release)" if n == 100 else ")"))
-    for n in LOBOVSKY_RESOLUTIONS if n != 150
+    for n in LOBOVSKY_RESOLUTIONS if n != LOBOVSKY_SCENE_RESOLUTION
 ] + [
     Run("lobovsky_h300_a01", "configs/lobovsky_h300.yaml",
         ["physics.viscosity.alpha=0.1", "end_time=0.45", "output.series_interval=0.001"],

@@ -131,11 +131,13 @@ def best_delay(args, datasets):
 def fronts(args, md):
     mm = [ds for ds in cases.FRONT_DATA if ds[0].startswith("martin_moyce")]
     delay = best_delay(args, mm)
-    rows, results = [], {}
+    rows, results, halves = [], {}, []
     fig, axes = plt.subplots(1, len(cases.FRONT_DATA), figsize=(4.2 * len(cases.FRONT_DATA), 3.8))
     for ax, (run, refname, a, tscale, label, tlabel) in zip(axes, cases.FRONT_DATA):
         d, err = front_errors(args, run, refname, a, tscale)
         _, err_d = front_errors(args, run, refname, a, tscale, delay=delay)
+        e, half = 100 * err["front_joined"], len(d["T"]) // 2
+        halves.append((label, np.mean(e[:half]), np.mean(e[half:])))
         s = series(args, run)
         worst = 100 * np.max(np.abs(err["front_joined"]))
         worst_plain = 100 * np.max(np.abs(err["front"]))
@@ -154,11 +156,6 @@ def fronts(args, md):
         decorate(ax, tlabel, "Z = x_front / a" if "Koshizuka" not in label else "Z = x_front / L", label, None)
     axes[0].legend(fontsize=7)
     png = savefig(fig, args, "fronts.png")
-    halves = []
-    for run, refname, a, tscale, label, _ in cases.FRONT_DATA:
-        d, err = front_errors(args, run, refname, a, tscale)
-        e, half = 100 * err["front_joined"], len(d["T"]) // 2
-        halves.append((label, np.mean(e[:half]), np.mean(e[half:])))
     alphas = [0.02] + cases.FRONT_ALPHAS
     alpha_rows = []
     for run, refname, a, tscale, label, _ in cases.FRONT_DATA:
@@ -169,9 +166,10 @@ def fronts(args, md):
             cells.append(f"{np.mean(e):+.1f}%, worst {np.max(np.abs(e)):.1f}%")
         alpha_rows.append(f"| {label} | " + " | ".join(cells) + " |")
 
-    def nu_art(alpha):  # Monaghan's equivalent viscosity in 2D, the Martin & Moyce square scene
-        a = 0.05715
-        return alpha * 1.3 * (a / 40) * 20 * math.sqrt(G * a) / 8
+    square_dx, square_a = scene_dx(args, "martin_moyce_square"), 0.05715
+
+    def nu_art(alpha):  # Monaghan's equivalent viscosity in 2D, the square scene: h = 1.3 dx, c0 = 20 sqrt(g a)
+        return alpha * 1.3 * square_dx * 20 * math.sqrt(G * square_a) / 8
     md += [
         "## Fronts of the classic collapses",
         "",
@@ -204,7 +202,7 @@ def fronts(args, md):
         "With dynamic boundary particles the artificial viscosity acts between the fluid and the floor's "
         "particles too, so raising alpha brakes the tongue on the floor as well as inside the fluid. Its "
         f"equivalent kinematic viscosity, alpha h c0 / 8 in 2D, is {nu_art(0.02):.1e} m^2/s at alpha = 0.02 and "
-        f"{nu_art(0.3):.1e} m^2/s at 0.3 in the Martin & Moyce square scene (h = 1.3 a/40, c0 = 20 sqrt(g a)), "
+        f"{nu_art(0.3):.1e} m^2/s at 0.3 in the Martin & Moyce square scene (h = 1.3 dx, c0 = 20 sqrt(g a)), "
         "against water's 1e-6: a numerical friction that scales with h, not a model of the experiment's "
         "floor, so the recommended scheme keeps 0.02 and the fronts' target is reported missed rather than "
         "met by choosing alpha. What the model leaves out and the experiments have: the no-slip floor's "
@@ -318,8 +316,7 @@ def gate(args, md):
     """The Lobovsky tank released at once and by a gate at two speeds: fronts and sensor 2."""
     H = 0.3
     d = ref(args, "lobovsky_2014_H300_sensor2_percentiles.csv")
-    runs = [("lobovsky_h300_dx100", "instant release", "k-"), ("lobovsky_h300_gate", "gate at 1.5 m/s", "C3-"),
-            ("lobovsky_h300_gate_slow", "gate at 0.75 m/s", "C0-")]
+    runs = list(zip(cases.GATE_RUNS, ("instant release", "gate at 1.5 m/s", "gate at 0.75 m/s"), ("k-", "C3-", "C0-")))
     scale = 1000 * G * H
     dw = d["tstar"] < 3.5
     med_t = d["tstar"][int(np.argmax(np.where(dw, d["median"], -np.inf)))]
@@ -360,7 +357,7 @@ def gate(args, md):
         "configs/lobovsky_h300_gate.yaml: the Lobovsky scene above at H/100 (dx = 3 mm) with the column held by a "
         "gate (a solid, geometry.solids, two particle rows at the column's face) that rises from t = 0 at 1.5 m/s, "
         "and the same at 0.75 m/s, against the instant release of configs/lobovsky_h300.yaml at the same dx "
-        "(run lobovsky_h300_dx100). The gate's speed in the "
+        f"(run {cases.GATE_RUNS[0]}). The gate's speed in the "
         "experiment is not in ../shared/reference; 1.5 m/s clears the column within the Lauber & Hager (1998) "
         "criterion for an instant release (sqrt(2H/g) = 0.247 s), 0.75 m/s does not. Times in t sqrt(g/H), "
         "from the start of the release (the gate's start).",
@@ -640,8 +637,8 @@ def sensor2_impact(args, run, d):
 def lobovsky(args, md):
     H = cases.LOBOVSKY_H
     d = ref(args, "lobovsky_2014_H300_sensor2_percentiles.csv")
-    r = sensor2_impact(args, "lobovsky_h300", d)
-    studies = [r if n == 150 else sensor2_impact(args, f"lobovsky_h300_dx{n}", d) for n in cases.LOBOVSKY_RESOLUTIONS]
+    studies = [sensor2_impact(args, cases.lobovsky_run(n), d) for n in cases.LOBOVSKY_RESOLUTIONS]
+    r = studies[cases.LOBOVSKY_RESOLUTIONS.index(cases.LOBOVSKY_SCENE_RESOLUTION)]
     s, tstar, filtered, summ = r["s"], r["tstar"], r["filtered"], r["summary"]
     peak_t, peak_p, med_t = r["peak_t"], r["peak_p"], r["med_t"]
     lo_peak, hi_peak, time_err, time_ok, value_ok = r["lo_peak"], r["hi_peak"], r["time_err"], r["time_ok"], r["value_ok"]
@@ -651,7 +648,7 @@ def lobovsky(args, md):
     fig, (ax1, ax2, ax3) = plt.subplots(1, 3, figsize=(15, 4))
     ax1.fill_between(d["tstar"], d["p2_5"], d["p97_5"], color="0.8", label="experiment, 2.5-97.5%")
     ax1.plot(d["tstar"], d["median"], "k-", lw=0.8, label="experiment, median")
-    for x, style in zip(studies[:-1], ("C0-", "C2-")):
+    for x, style in zip((x for x in studies if x is not r), ("C0-", "C2-")):
         ax1.plot(x["tstar"], x["filtered"]["sensor2"], style, lw=0.8, label=f"SPH, H/{H / x['dx']:.0f}, 1 ms filter")
     ax1.plot(tstar, filtered["sensor2"], "C3-", lw=1.2, label=f"SPH, H/{H / dx:.0f}, 1 ms filter")
     ax1.plot([peak_t], [peak_p], "C3o", ms=5)

@@ -71,11 +71,11 @@ struct ParticleSet {
     else
       VecArray<D>().swap(drdt);
   }
-  // dr/dt of particle i (outside per-pair loops: they dispatch on transport_velocity once).
-  const Vec<D>& transport(std::size_t i) const { return transport_velocity ? drdt[i] : v[i]; }
   // dr/dt of every particle as an array: drdt, or v itself (an integrator reads it before
   // it moves v on, so it is v as the rates were evaluated).
   const Vec<D>* transport_rates() const { return transport_velocity ? drdt.data() : v.data(); }
+  // dr/dt of particle i (outside per-pair loops: they dispatch on transport_velocity once).
+  const Vec<D>& transport(std::size_t i) const { return transport_rates()[i]; }
 
   void resize(std::size_t n) {
     r.resize(n, Vec<D>::Zero());
