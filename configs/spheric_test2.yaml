@@ -62,7 +62,9 @@ end_time: 2.0
 output:
   interval: 0.1
   frame_times: [0.4, 1.0]
-  series_interval: 0.001
+  # 0.1 ms, about every step: the probes' acoustic noise (period about 2h/c0 = 1 ms)
+  # sampled at 1 kHz aliases, and the 5 ms average of docs/validation.md needs it resolved.
+  series_interval: 0.0001
   fields: [velocity, pressure, density, kind]
 measurements:
   front_band: 0.02

@@ -403,6 +403,28 @@ def measured_h4_start(d):
     return float(np.mean(d["H4_m"][d["t_s"] < 0.01]))
 
 
+SPHERIC_FACE = 0.403 * 0.161  # m^2: the box's upstream face (y span x height)
+
+
+def ringing(t, p, start, span=0.04):
+    """The dominant period (s) and rms amplitude (Pa) of p about its mean over [start, start + span]
+    (uniform samples; a zero-padded FFT, periods between 1 and 20 ms)."""
+    w = (t >= start) & (t < start + span)
+    x = p[w] - np.mean(p[w])
+    dt = float(np.median(np.diff(t[w])))
+    freq = np.fft.rfftfreq(8 * len(x), dt)
+    power = np.abs(np.fft.rfft(x, 8 * len(x))) ** 2
+    band = (freq >= 50.0) & (freq <= 1000.0)
+    return float(1.0 / freq[band][np.argmax(power[band])]), float(np.sqrt(np.mean(x ** 2)))
+
+
+def first_peak(t, p, lo=0.3, hi=0.7):
+    """The largest value of p in [lo, hi) s (the first impact on the box) and its time."""
+    w = (t >= lo) & (t < hi)
+    i = int(np.argmax(np.where(w, p, -np.inf)))
+    return float(p[i]), float(t[i])
+
+
 def drawdown_lag(d, s):
     """The shift (s) that best lays the computed fall of H4 from its own start on the measured
     fall over SPHERIC_DRAWDOWN (least squares, 1 ms steps), and the rms misfit (m) there:
@@ -501,6 +523,15 @@ def spheric(args, md):
             p1 = (pe[ie], ps[i_s], (ps[i_s] - pe[ie]) / pe[ie], d["t_s"][ie], s["t"][i_s])
     fig.tight_layout()
     png_p = savefig(fig, args, "spheric_pressures.png")
+    # After the first contact: P1's ringing, and the face's mean pressure. The computed one is the
+    # fluid's force on the box over the upstream face's area; the measured one the mean of P1-P4
+    # (one sensor per 4 cm of the face's height, the face taken as uniform across its width).
+    c0 = scene_c0(args, run)
+    contact = first_time(s["t"], np.nan_to_num(s["p_P1"]), 1000.0)
+    ring_period, ring_rms = ringing(s["t"], np.nan_to_num(s["p_P1"]), contact)
+    face_s = first_peak(s["t"], moving_average(s["t"], -s["F_box_x"] / SPHERIC_FACE, SPHERIC_FILTER))
+    face_e = first_peak(d["t_s"], moving_average(d["t_s"], np.mean([d[f"P{k}_Pa"] for k in range(1, 5)], axis=0),
+                                                 SPHERIC_FILTER))
     pics = [spheric_picture(args, run, t, ((0.6645, 0.3, 0.0), (0.8245, 0.7, 0.16))) for t in (0.4, 1.0)]
     # The 2D centre-line section: what resolution and the scheme change.
     var = {}
@@ -553,8 +584,8 @@ def spheric(args, md):
         "smoothed over the kernel support across it (docs/scenes.md); a gauge is wet from the first time it "
         f"reads {SPHERIC_WET * 100:.0f} cm, measured and computed alike. Pressures: the probes' Shepard "
         f"interpolation h off the box's faces; both the measured and computed signals are averaged over "
-        f"{SPHERIC_FILTER * 1000:.0f} ms (the computed one carries the weakly compressible model's acoustic "
-        "noise, period about 2h/c0 = 1 ms, which a 1 kHz record aliases); the table also gives the raw peaks.",
+        f"{SPHERIC_FILTER * 1000:.0f} ms (the computed series is written every 0.1 ms, about every step, so "
+        "its average is not an aliased one); the table also gives the raw peaks.",
         "",
         "| target | result | met |",
         "|---|---|---|",
@@ -608,6 +639,16 @@ def spheric(args, md):
         f"with resolution, {res[0][2]:.0f} to {res[-1][2]:.0f} Pa in the 2D section against the measured "
         f"{p1[0]:.0f} Pa: at 2 cm the front meets the box as a coherent block whose weakly compressible "
         "water hammer (rho c0 |u|) outlasts the 5 ms average; the 3D case at that dx overshoots likewise. "
+        f"There, from the first contact (P1 above 1 kPa at {contact:.3f} s), P1 rings with a period of "
+        f"{1000 * ring_period:.1f} ms and an rms of {ring_rms:.0f} Pa over 40 ms (the strongest period of its "
+        f"spectrum there), a quarter wave over {ring_period * c0 / 4:.2f} m at c0 = {c0:.0f} m/s "
+        "(the box is 0.161 m high): the weakly compressible water ringing against the box, whose half "
+        f"periods a {SPHERIC_FILTER * 1000:.0f} ms average does not cancel. The face as a whole rings much "
+        "less: the fluid's force on the box over the upstream face's "
+        f"area peaks at {face_s[0]:.0f} Pa ({SPHERIC_FILTER * 1000:.0f} ms average, at {face_s[1]:.3f} s), "
+        f"against {face_e[0]:.0f} Pa for the mean of the measured P1-P4 (at {face_e[1]:.3f} s; "
+        f"{100 * (face_s[0] - face_e[0]) / face_e[0]:+.0f}%), a mean that takes the face as uniform across "
+        "its width. "
         f"H4's largest error (late in the 2 s, where the level is lowest) falls too, {100 * res[0][3]:.1f}% to "
         f"{100 * res[-1][3]:.1f}% in the 2D section. The 3D case is held at dx = 0.02 m by the 30-minute budget "
         "on 2 cores: at 1 cm it would take about 16 times as long.",
@@ -641,13 +682,23 @@ def replace_section(path, heading, lines, before):
         f.write("\n".join(text))
 
 
-def scene_dx(args, run):
-    """The particle spacing dx (m) the run used, from its scene.resolved.yaml."""
+def resolved_number(args, run, key, prefix=""):
+    """A number the run used, from its scene.resolved.yaml: the first line `prefix + key: value`."""
     with open(os.path.join(args.results, run, "scene.resolved.yaml")) as f:
         for line in f:
-            if line.startswith("dx:"):
+            if line.startswith(f"{prefix}{key}:"):
                 return float(line.split(":", 1)[1])
-    raise SystemExit(f"validate: no dx in {run}/scene.resolved.yaml")
+    raise SystemExit(f"validate: no {key} in {run}/scene.resolved.yaml")
+
+
+def scene_dx(args, run):
+    """The particle spacing dx (m) the run used."""
+    return resolved_number(args, run, "dx")
+
+
+def scene_c0(args, run):
+    """The sound speed c0 (m/s) the run used (fluid.c0, as resolved from c0_coefficient)."""
+    return resolved_number(args, run, "c0", prefix="  ")
 
 
 def sensor2_impact(args, run, d):

@@ -33,16 +33,21 @@ inline std::string describe(const PhaseTimes& t, double wall) {
                      part("output", t.output), t.list_builds);
 }
 
-// Adds the time from construction to destruction to `into`.
+// Adds the time from construction to destruction to `into`, less what the phase `nested`
+// (if given) gained meanwhile: a phase timed on its own inside this one (the neighbour
+// search that a series sample may trigger) is not counted twice.
 class PhaseTimer {
  public:
-  explicit PhaseTimer(double& into) : into_(into), start_(omp_get_wtime()) {}
-  ~PhaseTimer() { into_ += omp_get_wtime() - start_; }
+  explicit PhaseTimer(double& into, const double* nested = nullptr)
+      : into_(into), nested_(nested), nested_start_(nested ? *nested : 0.0), start_(omp_get_wtime()) {}
+  ~PhaseTimer() { into_ += omp_get_wtime() - start_ - (nested_ ? *nested_ - nested_start_ : 0.0); }
   PhaseTimer(const PhaseTimer&) = delete;
   PhaseTimer& operator=(const PhaseTimer&) = delete;
 
  private:
   double& into_;
+  const double* nested_;
+  double nested_start_;
   double start_;
 };
 

@@ -327,7 +327,7 @@ int run_dimension(const Scene& scene, const fs::path& dir, const RunOptions& opt
   // healthy false: the state that failed, whose positions may be NaN: no neighbour search
   // for the probes and forces, which are written as NaN.
   auto write_series = [&](bool healthy = true) {
-    PhaseTimer timer(sim.times().output);
+    PhaseTimer timer(sim.times().output, &sim.times().neighbours);
     const Measurements m = sim.measure();
     std::string row = fmt::format(
         "{:.9g},{:.6g},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.4g},{:.4g},{},{}",
@@ -369,7 +369,7 @@ int run_dimension(const Scene& scene, const fs::path& dir, const RunOptions& opt
   // Free-surface particles at the scene's surface_times: the first state at or after each.
   auto write_surfaces = [&] {
     while (loop.next_surface < spec.surface_times.size() && s.t >= spec.surface_times[loop.next_surface] - 1e-12) {
-      PhaseTimer timer(sim.times().output);
+      PhaseTimer timer(sim.times().output, &sim.times().neighbours);
       const double asked = spec.surface_times[loop.next_surface];
       fs::create_directories(dir / "surface");
       std::string csv = fmt::format("# free-surface fluid particles at t = {:.9g} s (asked for {} s); m\n{}\n", s.t,
@@ -383,7 +383,7 @@ int run_dimension(const Scene& scene, const fs::path& dir, const RunOptions& opt
   };
   auto write_frame = [&] {
     if (!scene.write_frames) return;
-    PhaseTimer timer(sim.times().output);
+    PhaseTimer timer(sim.times().output, &sim.times().neighbours);
     const std::string name = fmt::format("frames/frame_{:05d}.vtu", loop.frame_no++);
     io::write_vtu(dir / name, make_frame(s, scene.output_fields));
     pvd.add(s.t, name);
@@ -392,7 +392,7 @@ int run_dimension(const Scene& scene, const fs::path& dir, const RunOptions& opt
   };
   // The last two checkpoints are kept: the newer may be the one a kill interrupted.
   auto write_checkpoint = [&] {
-    PhaseTimer timer(sim.times().output);
+    PhaseTimer timer(sim.times().output, &sim.times().neighbours);
     series.flush();
     // The loop's state as a resumed run starts it: the files' extent and the wall time so far.
     LoopState saved = loop;
@@ -534,7 +534,7 @@ int run_dimension(const Scene& scene, const fs::path& dir, const RunOptions& opt
     // The state it failed in, for diagnosis, beside the frames (which stay the good ones);
     // the last checkpoint stays too.
     if (scene.write_frames) {
-      PhaseTimer timer(sim.times().output);
+      PhaseTimer timer(sim.times().output, &sim.times().neighbours);
       io::write_vtu(dir / "failed_state.vtu", make_frame(s, scene.output_fields));
       spdlog::info("the failed state is in {}; the last good frame is {}", (dir / "failed_state.vtu").string(),
                    loop.frame_no ? fmt::format("frames/frame_{:05d}.vtu", loop.frame_no - 1) : "none");

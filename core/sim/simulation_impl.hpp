@@ -388,6 +388,9 @@ bool Simulation<D>::lists_still_hold(double step_skin) const {
 
 template <int D>
 void Simulation<D>::sort_neighbours() {
+  // Timed here, whoever calls it (the step, or a series sample between steps that finds the
+  // lists used up: that rebuild spares the next step's).
+  PhaseTimer timer(times_.neighbours);
   ParticleSet<D>& f = s_.fluid;
   const auto n_fluid = static_cast<long>(f.size());
   double vmax2 = 0, amax2 = 0;
@@ -782,15 +785,13 @@ void Simulation<D>::advance() {
   // Moving solids at the step's midpoint: the walls the step's forces see.
   move_floating(dt_);
   move_solids(s_.t + 0.5 * dt_, true);
+  sort_neighbours();
   {
-    PhaseTimer timer(times_.neighbours);
-    sort_neighbours();
-  }
-  {
-    // The integrator's own share: its step less the right-hand sides and derive() within it.
-    const double inner = times_.rhs + times_.derive, start = omp_get_wtime();
+    // The integrator's own share: its step less the right-hand sides, derive() and any
+    // neighbour search within it.
+    const double inner = times_.rhs + times_.derive + times_.neighbours, start = omp_get_wtime();
     model_.integrator->step(s_, dt_, *this);
-    times_.integration += (omp_get_wtime() - start) - (times_.rhs + times_.derive - inner);
+    times_.integration += (omp_get_wtime() - start) - (times_.rhs + times_.derive + times_.neighbours - inner);
   }
   s_.t += dt_;
   ++s_.step;
