@@ -10,6 +10,7 @@
 
 #include "core/config/errors.hpp"
 #include "core/scene/scene.hpp"
+#include "core/sim/phase_times.hpp"
 #include "core/sim/simulation.hpp"
 
 using namespace sph;
@@ -27,6 +28,20 @@ std::string slurp(const fs::path& p) {
 const std::string kScene = std::string(SPH_SOURCE_DIR) + "/configs/still_tank.yaml";
 
 }  // namespace
+
+// The time split counts a phase once: a neighbour search that a series sample triggers is
+// timed as neighbours inside the output's timer, which leaves it out.
+TEST_CASE("a phase timed inside another is not counted twice") {
+  double outer = 0, nested = 0, plain = 0;
+  {
+    PhaseTimer timer(outer, &nested);
+    PhaseTimer alone(plain);
+    nested += 100.0;  // as if the nested phase took 100 s
+  }
+  CHECK(plain >= 0.0);
+  CHECK(outer > -100.0);        // the elapsed time less the nested 100 s ...
+  CHECK(outer < -100.0 + 1.0);  // ... and the elapsed time is well under a second
+}
 
 TEST_CASE("a completed run writes everything ParaView and scripts need") {
   const fs::path dir = fs::temp_directory_path() / "sph_test_run_output";
