@@ -62,8 +62,9 @@ end_time: 2.0
 output:
   interval: 0.1
   frame_times: [0.4, 1.0]
-  # 0.1 ms, about every step: the probes' acoustic noise (period about 2h/c0 = 1 ms)
-  # sampled at 1 kHz aliases, and the 5 ms average of docs/validation.md needs it resolved.
+  # 0.1 ms, about every step: the 5 ms pressure average of docs/validation.md then averages
+  # the probes' signal itself, not 1 kHz samples of it (the model's acoustic noise has
+  # periods down to about 2h/c0 = 1 ms; 1 ms samples gave P1 a 44.5 kPa peak, 0.1 ms 44.9).
   series_interval: 0.0001
   fields: [velocity, pressure, density, kind]
 measurements:
