@@ -529,7 +529,9 @@ def spheric(args, md):
     c0 = scene_c0(args, run)
     contact = first_time(s["t"], np.nan_to_num(s["p_P1"]), 1000.0)
     ring_period, ring_rms = ringing(s["t"], np.nan_to_num(s["p_P1"]), contact)
-    face_s = first_peak(s["t"], moving_average(s["t"], -s["F_box_x"] / SPHERIC_FACE, SPHERIC_FILTER))
+    face_raw = -s["F_box_x"] / SPHERIC_FACE
+    face_rms = ringing(s["t"], face_raw, contact)[1]
+    face_s = first_peak(s["t"], moving_average(s["t"], face_raw, SPHERIC_FILTER))
     face_e = first_peak(d["t_s"], moving_average(d["t_s"], np.mean([d[f"P{k}_Pa"] for k in range(1, 5)], axis=0),
                                                  SPHERIC_FILTER))
     pics = [spheric_picture(args, run, t, ((0.6645, 0.3, 0.0), (0.8245, 0.7, 0.16))) for t in (0.4, 1.0)]
@@ -643,8 +645,8 @@ def spheric(args, md):
         f"{1000 * ring_period:.1f} ms and an rms of {ring_rms:.0f} Pa over 40 ms (the strongest period of its "
         f"spectrum there), a quarter wave over {ring_period * c0 / 4:.2f} m at c0 = {c0:.0f} m/s "
         "(the box is 0.161 m high): the weakly compressible water ringing against the box, whose half "
-        f"periods a {SPHERIC_FILTER * 1000:.0f} ms average does not cancel. The face as a whole rings much "
-        "less: the fluid's force on the box over the upstream face's "
+        f"periods a {SPHERIC_FILTER * 1000:.0f} ms average does not cancel. The face as a whole rings less "
+        f"(rms {face_rms:.0f} Pa over the same 40 ms): the fluid's force on the box over the upstream face's "
         f"area peaks at {face_s[0]:.0f} Pa ({SPHERIC_FILTER * 1000:.0f} ms average, at {face_s[1]:.3f} s), "
         f"against {face_e[0]:.0f} Pa for the mean of the measured P1-P4 (at {face_e[1]:.3f} s; "
         f"{100 * (face_s[0] - face_e[0]) / face_e[0]:+.0f}%), a mean that takes the face as uniform across "
