@@ -134,6 +134,7 @@ void run(const Lattice<T>& s, int reps, const char* label) {
     const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (r > 0) best = std::min(best, sec);
   }
+  static_cast<void>(mu_sink);  // read back once: the stores are used (no unused-variable warning)
   double sum = 0;
   for (std::size_t i = 0; i < n; ++i) sum += std::abs(double(ax[i])) + std::abs(double(drho[i]));
   std::printf("| %s | %.2f | %.0f | %.1f | %.4e |\n", label, best * 1e3, best / double(n) * 1e9,
