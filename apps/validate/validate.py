@@ -513,14 +513,12 @@ def spheric(args, md):
         decorate(ax, "t (s)" if k > 4 else "", "p (Pa)" if k in (1, 5) else "", name, legend=7 if k == 1 else None)
         # The first impact: the largest value in [0.3, 0.7) s (measured P1: 0.415 s), after
         # the sensors' initial offsets.
-        we, ws = (d["t_s"] >= 0.3) & (d["t_s"] < 0.7), (s["t"] >= 0.3) & (s["t"] < 0.7)
-        ie, i_s = int(np.argmax(np.where(we, pe, -np.inf))), int(np.argmax(np.where(ws, ps, -np.inf)))
-        raw_e = float(np.max(np.where(we, d[f"{name}_Pa"], -np.inf)))
-        raw_s = float(np.max(np.where(ws, ps_raw, -np.inf)))
-        p_rows.append(f"| {name} | {d['t_s'][ie]:.3f} | {pe[ie]:.0f} | {s['t'][i_s]:.3f} | {ps[i_s]:.0f} "
-                      f"({100 * (ps[i_s] - pe[ie]) / pe[ie]:+.0f}%) | {raw_e:.0f} | {raw_s:.0f} |")
+        (pk_e, t_e), (pk_s, t_s) = first_peak(d["t_s"], pe), first_peak(s["t"], ps)
+        raw_e, raw_s = first_peak(d["t_s"], d[f"{name}_Pa"])[0], first_peak(s["t"], ps_raw)[0]
+        p_rows.append(f"| {name} | {t_e:.3f} | {pk_e:.0f} | {t_s:.3f} | {pk_s:.0f} "
+                      f"({100 * (pk_s - pk_e) / pk_e:+.0f}%) | {raw_e:.0f} | {raw_s:.0f} |")
         if k == 1:
-            p1 = (pe[ie], ps[i_s], (ps[i_s] - pe[ie]) / pe[ie], d["t_s"][ie], s["t"][i_s])
+            p1 = (pk_e, pk_s, (pk_s - pk_e) / pk_e, t_e, t_s)
     fig.tight_layout()
     png_p = savefig(fig, args, "spheric_pressures.png")
     # After the first contact: P1's ringing, and the face's mean pressure. The computed one is the
@@ -545,17 +543,15 @@ def spheric(args, md):
         name2 = f"spheric_test2_2d_dx{dx2 * 1000:g}mm"
         s2, sm2 = series(args, name2), summary(args, name2)
         arr = [first_time(s2["t"], s2[f"h_{n}"], SPHERIC_WET) for n in ("H3", "H2")]
-        p2 = moving_average(s2["t"], np.nan_to_num(s2["p_P1"]), SPHERIC_FILTER)
-        w2 = (s2["t"] >= 0.3) & (s2["t"] < 0.7)
-        k2 = int(np.argmax(np.where(w2, p2, -np.inf)))
+        pk2, t2 = first_peak(s2["t"], moving_average(s2["t"], np.nan_to_num(s2["p_P1"]), SPHERIC_FILTER))
         h42 = np.interp(d["t_s"][early], s2["t"], s2["h_H4"])
         e42 = float(np.max(np.abs((h42 - d["H4_m"][early]) / d["H4_m"][early])))
         lag2 = drawdown_lag(d, s2)[0]
-        res.append((dx2, arr, p2[k2], e42, lag2))
+        res.append((dx2, arr, pk2, e42, lag2))
         res_rows.append(f"| {dx2 * 1000:g} mm | {sm2['fluid_particles']:,} | {arr[0]:.3f} ({100 * (arr[0] - arrivals['H3'][0]) / arrivals['H3'][0]:+.0f}%) | "
                         f"{arr[1]:.3f} ({100 * (arr[1] - arrivals['H2'][0]) / arrivals['H2'][0]:+.0f}%) | {100 * e42:.1f}% | "
                         f"{1000 * lag2:+.0f} ms | "
-                        f"{p2[k2]:.0f} Pa at {s2['t'][k2]:.3f} s ({100 * (p2[k2] - p1[0]) / p1[0]:+.0f}%) | {sm2['wall_seconds']:.0f} s |")
+                        f"{pk2:.0f} Pa at {t2:.3f} s ({100 * (pk2 - p1[0]) / p1[0]:+.0f}%) | {sm2['wall_seconds']:.0f} s |")
     arr_ok = all(abs(e) <= 0.05 for _, _, e in arrivals.values())
     rows = [f"| arrival at {n} (level {SPHERIC_WET * 100:.0f} cm) within 5% | measured {te:.3f} s, SPH {ts:.3f} s "
             f"({100 * e:+.1f}%) | {'yes' if abs(e) <= 0.05 else 'no'} |" for n, (te, ts, e) in arrivals.items()]

@@ -383,7 +383,7 @@ int run_dimension(const Scene& scene, const fs::path& dir, const RunOptions& opt
   };
   auto write_frame = [&] {
     if (!scene.write_frames) return;
-    PhaseTimer timer(sim.times().output, &sim.times().neighbours);
+    PhaseTimer timer(sim.times().output);
     const std::string name = fmt::format("frames/frame_{:05d}.vtu", loop.frame_no++);
     io::write_vtu(dir / name, make_frame(s, scene.output_fields));
     pvd.add(s.t, name);
@@ -392,7 +392,7 @@ int run_dimension(const Scene& scene, const fs::path& dir, const RunOptions& opt
   };
   // The last two checkpoints are kept: the newer may be the one a kill interrupted.
   auto write_checkpoint = [&] {
-    PhaseTimer timer(sim.times().output, &sim.times().neighbours);
+    PhaseTimer timer(sim.times().output);
     series.flush();
     // The loop's state as a resumed run starts it: the files' extent and the wall time so far.
     LoopState saved = loop;
@@ -534,7 +534,7 @@ int run_dimension(const Scene& scene, const fs::path& dir, const RunOptions& opt
     // The state it failed in, for diagnosis, beside the frames (which stay the good ones);
     // the last checkpoint stays too.
     if (scene.write_frames) {
-      PhaseTimer timer(sim.times().output, &sim.times().neighbours);
+      PhaseTimer timer(sim.times().output);
       io::write_vtu(dir / "failed_state.vtu", make_frame(s, scene.output_fields));
       spdlog::info("the failed state is in {}; the last good frame is {}", (dir / "failed_state.vtu").string(),
                    loop.frame_no ? fmt::format("frames/frame_{:05d}.vtu", loop.frame_no - 1) : "none");
