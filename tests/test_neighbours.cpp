@@ -466,8 +466,20 @@ TEST_CASE_TEMPLATE("neighbour list equals brute force and ignores the thread cou
       for (std::uint32_t j = 0; j < idx.binned; ++j)
         if ((x[i] - (*set)[j]).squaredNorm() < radius * radius) brute.insert(j);
       if (listed != brute || listed.size() != one.end(i) - one.begin(i)) ++wrong;
+      // In cell order: the pair loops' sums, hence the results' bits, follow it.
+      for (std::uint32_t q = one.begin(i); q + 1 < one.end(i); ++q)
+        if (!(one.at(i, q) < one.at(i, q + 1))) ++wrong;
     }
     CHECK(wrong == 0);
+    // kPadding valid entries past the last list, for the vectorised readers.
+    const std::size_t total = one.entries();
+    if (one.relative) {
+      REQUIRE(one.delta.size() == total + NeighbourList::kPadding);
+      for (std::size_t e = total; e < one.delta.size(); ++e) CHECK(one.delta[e] == 0);
+    } else {
+      REQUIRE(one.index.size() == total + NeighbourList::kPadding);
+      for (std::size_t e = total; e < one.index.size(); ++e) CHECK(one.index[e] == 0);
+    }
   }
 }
 

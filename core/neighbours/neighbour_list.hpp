@@ -19,6 +19,7 @@
 
 #include "core/config/errors.hpp"
 #include "core/neighbours/cell_grid.hpp"
+#include "core/neighbours/within_avx512.hpp"
 
 namespace sph {
 
@@ -84,12 +85,15 @@ std::uint32_t count_within(const double* x, const double* set, const std::uint32
 }
 
 // Entries sized to their length plus 3% (no growth by doubling), kPadding zeros past `total`.
+// The entries before `total` are left as they are: the writing pass writes every one, and
+// zeroing them first was a serial pass over the whole list at every rebuild.
 template <class T>
 void size_entries(std::vector<T>& v, std::size_t total) {
   const std::size_t n = total + NeighbourList::kPadding;
   if (v.capacity() < n || v.capacity() > n + n / 8) std::vector<T>().swap(v);
   v.reserve(n + n / 32);  // a little room: a developing flow lengthens the lists slowly
-  v.assign(n, T{0});      // 0: valid in a non-empty set (j = 0, or j = i when relative)
+  v.resize(n);
+  std::fill(v.begin() + static_cast<std::ptrdiff_t>(total), v.end(), T{0});  // 0: valid (j = 0, or j = i)
 }
 
 // Two passes over the candidates of the 3^D cells around each query: one counts the
@@ -125,6 +129,31 @@ void build_neighbour_list(const CellGrid<D>& grid, const VecArray<D>& query, std
     return c;
   };
   bool disagree = false, too_far = false;
+#ifdef SPH_LISTS_AVX512
+  // 16 candidates at a time (core/neighbours/within_avx512.hpp), straight into the entries;
+  // periodic halos (mapped sets) and 1D take the portable passes.
+  constexpr bool kSimd = !kMapped && D >= 2;
+  __m512i no_extremes = _mm512_setzero_si512();  // the counting pass tracks none
+  // Query i's entries; relative ones widen d_min / d_max to their j - i.
+  auto write_simd = [&](long i, bool relative, __m512i& d_min, __m512i& d_max) {
+    const double* xi = query[static_cast<std::size_t>(i)].data();
+    const std::uint32_t at = out.offset[static_cast<std::size_t>(i)];
+    const std::uint32_t room = out.offset[static_cast<std::size_t>(i) + 1] - at;
+    std::uint32_t kept = 0;
+    for (const auto& rg : grid.ranges(query[static_cast<std::size_t>(i)], cells)) {
+      if (relative)
+        kept = within_avx512<D, false, true>(xi, flat_data<D>(set), rg.begin, rg.end, r2max, out.delta.data() + at,
+                                             kept, room, static_cast<std::int32_t>(i), d_min, d_max);
+      else
+        kept = within_avx512<D, false, false>(xi, flat_data<D>(set), rg.begin, rg.end, r2max, out.index.data() + at,
+                                              kept, room, 0, d_min, d_max);
+    }
+    if (kept != room) {
+#pragma omp atomic write
+      disagree = true;  // a bug, never a result: reported below, nothing written past the slot
+    }
+  };
+#endif
   // Relative entries only for a set against itself in its own cell order.
   out.relative = self && !kMapped;
   if (out.relative)
@@ -138,8 +167,16 @@ void build_neighbour_list(const CellGrid<D>& grid, const VecArray<D>& query, std
     for (long i = 0; i < nq; ++i) {
       const double* xi = query[static_cast<std::size_t>(i)].data();
       std::uint32_t count = 0;
-      for (const auto& rg : grid.ranges(query[static_cast<std::size_t>(i)], cells))
+      for (const auto& rg : grid.ranges(query[static_cast<std::size_t>(i)], cells)) {
+#ifdef SPH_LISTS_AVX512
+        if constexpr (kSimd) {
+          count = within_avx512<D, true, false>(xi, flat_data<D>(set), rg.begin, rg.end, r2max, nullptr, count, 0, 0,
+                                                no_extremes, no_extremes);
+          continue;
+        }
+#endif
         count += count_within<D, kMapped>(xi, flat_data<D>(set), map, rg.begin, rg.end, r2max);
+      }
       out.offset[static_cast<std::size_t>(i) + 1] = count;
     }
 #pragma omp single
@@ -153,8 +190,17 @@ void build_neighbour_list(const CellGrid<D>& grid, const VecArray<D>& query, std
     // Writes every query's entries; false if a relative one does not fit in 2 bytes.
     auto write = [&](bool relative) {
       bool fits = true;
+#ifdef SPH_LISTS_AVX512
+      __m512i d_min = _mm512_setzero_si512(), d_max = _mm512_setzero_si512();  // this thread's j - i
+#endif
 #pragma omp for schedule(static)
       for (long i = 0; i < nq; ++i) {
+#ifdef SPH_LISTS_AVX512
+        if constexpr (kSimd) {
+          write_simd(i, relative, d_min, d_max);
+          continue;
+        }
+#endif
         const std::size_t c = candidates(i);
         if (scratch.size() < c + 1) scratch.resize(2 * c + 1);
         const std::uint32_t kept = compact(i, scratch.data());
@@ -174,6 +220,9 @@ void build_neighbour_list(const CellGrid<D>& grid, const VecArray<D>& query, std
           out.delta[at + e] = static_cast<std::int16_t>(d);
         }
       }
+#ifdef SPH_LISTS_AVX512
+      if constexpr (kSimd) fits = within_limit(d_min, d_max, static_cast<std::int32_t>(NeighbourList::kMaxDelta));
+#endif
       return fits;
     };
     if (!write(out.relative)) {
