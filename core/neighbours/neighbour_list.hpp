@@ -133,7 +133,6 @@ void build_neighbour_list(const CellGrid<D>& grid, const VecArray<D>& query, std
   // 16 candidates at a time (core/neighbours/within_avx512.hpp), straight into the entries;
   // periodic halos (mapped sets) and 1D take the portable passes.
   constexpr bool kSimd = !kMapped && D >= 2;
-  __m512i no_extremes = _mm512_setzero_si512();  // the counting pass tracks none
   // Query i's entries; relative ones widen d_min / d_max to their j - i.
   auto write_simd = [&](long i, bool relative, __m512i& d_min, __m512i& d_max) {
     const double* xi = query[static_cast<std::size_t>(i)].data();
@@ -142,11 +141,11 @@ void build_neighbour_list(const CellGrid<D>& grid, const VecArray<D>& query, std
     std::uint32_t kept = 0;
     for (const auto& rg : grid.ranges(query[static_cast<std::size_t>(i)], cells)) {
       if (relative)
-        kept = within_avx512<D, false, true>(xi, flat_data<D>(set), rg.begin, rg.end, r2max, out.delta.data() + at,
-                                             kept, room, static_cast<std::int32_t>(i), d_min, d_max);
+        kept = write_within_avx512<D>(xi, flat_data<D>(set), rg.begin, rg.end, r2max, out.delta.data() + at, kept, room,
+                                      static_cast<std::int32_t>(i), d_min, d_max);
       else
-        kept = within_avx512<D, false, false>(xi, flat_data<D>(set), rg.begin, rg.end, r2max, out.index.data() + at,
-                                              kept, room, 0, d_min, d_max);
+        kept = write_within_avx512<D>(xi, flat_data<D>(set), rg.begin, rg.end, r2max, out.index.data() + at, kept, room,
+                                      0, d_min, d_max);
     }
     if (kept != room) {
 #pragma omp atomic write
@@ -170,8 +169,7 @@ void build_neighbour_list(const CellGrid<D>& grid, const VecArray<D>& query, std
       for (const auto& rg : grid.ranges(query[static_cast<std::size_t>(i)], cells)) {
 #ifdef SPH_LISTS_AVX512
         if constexpr (kSimd) {
-          count = within_avx512<D, true, false>(xi, flat_data<D>(set), rg.begin, rg.end, r2max, nullptr, count, 0, 0,
-                                                no_extremes, no_extremes);
+          count += count_within_avx512<D>(xi, flat_data<D>(set), rg.begin, rg.end, r2max);
           continue;
         }
 #endif

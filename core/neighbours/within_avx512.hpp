@@ -11,7 +11,9 @@
 #define SPH_LISTS_AVX512 1
 #include <immintrin.h>
 
+#include <cstddef>
 #include <cstdint>
+#include <type_traits>
 
 namespace sph::detail {
 
@@ -80,14 +82,27 @@ inline __mmask16 within16(const double* set, std::uint32_t q, std::uint32_t end,
   return static_cast<__mmask16>(lo | (static_cast<unsigned>(hi) << 8));
 }
 
-// Query x against the cell-order particles [begin, end) of `set`: kCount only counts the
-// ones within sqrt(r2) (returns the count); else they are appended at dst[kept...]
-// (absolute j, or j - base in 2 bytes when `relative`, with d_min / d_max tracking
-// j - base), never past dst[room - 1]. Returns the new kept.
-template <int D, bool kCount, bool kRelative>
-inline std::uint32_t within_avx512(const double* x, const double* set, std::uint32_t begin, std::uint32_t end,
-                                   double r2, void* dst, std::uint32_t kept, std::uint32_t room, std::int32_t base,
-                                   __m512i& d_min, __m512i& d_max) {
+// How many of the cell-order particles [begin, end) of `set` lie within sqrt(r2) of x.
+template <int D>
+inline std::uint32_t count_within_avx512(const double* x, const double* set, std::uint32_t begin, std::uint32_t end,
+                                         double r2) {
+  const __m512d x0 = _mm512_set1_pd(x[0]), x1 = _mm512_set1_pd(x[1]), x2 = _mm512_set1_pd(D > 2 ? x[2] : 0.0);
+  const __m512d r2max = _mm512_set1_pd(r2);
+  std::uint32_t count = 0;
+  for (std::uint32_t q = begin; q < end; q += 16)
+    count += static_cast<std::uint32_t>(__builtin_popcount(within16<D>(set, q, end, x0, x1, x2, r2max)));
+  return count;
+}
+
+// Appends the cell-order particles [begin, end) of `set` within sqrt(r2) of x at
+// dst[kept...] (T = std::uint32_t: absolute j; std::int16_t: j - base, with d_min / d_max
+// widened to it), never past dst[room - 1]. Returns the new kept.
+template <int D, class T>
+inline std::uint32_t write_within_avx512(const double* x, const double* set, std::uint32_t begin, std::uint32_t end,
+                                         double r2, T* dst, std::uint32_t kept, std::uint32_t room, std::int32_t base,
+                                         __m512i& d_min, __m512i& d_max) {
+  constexpr bool kRelative = std::is_same_v<T, std::int16_t>;
+  static_assert(kRelative || std::is_same_v<T, std::uint32_t>);
   const __m512d x0 = _mm512_set1_pd(x[0]), x1 = _mm512_set1_pd(x[1]), x2 = _mm512_set1_pd(D > 2 ? x[2] : 0.0);
   const __m512d r2max = _mm512_set1_pd(r2);
   const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
@@ -95,20 +110,18 @@ inline std::uint32_t within_avx512(const double* x, const double* set, std::uint
   for (std::uint32_t q = begin; q < end; q += 16) {
     const __mmask16 in = within16<D>(set, q, end, x0, x1, x2, r2max);
     const auto n_in = static_cast<std::uint32_t>(__builtin_popcount(in));
-    if constexpr (!kCount) {
-      const __m512i j = _mm512_maskz_compress_epi32(in, _mm512_add_epi32(_mm512_set1_epi32(static_cast<int>(q)), lane));
-      const std::uint32_t space = kept < room ? room - kept : 0u;
-      const __mmask16 keep = first_lanes16(n_in < space ? n_in : space);  // never past the slot
-      if constexpr (kRelative) {
-        const __m512i d = _mm512_maskz_sub_epi32(first_lanes16(n_in), j, vbase);
-        // The masked forms with all lanes on: the plain ones leave a lane undefined in
-        // GCC 12's headers, which -Wmaybe-uninitialized reports.
-        d_min = _mm512_mask_min_epi32(d_min, 0xFFFF, d_min, d);
-        d_max = _mm512_mask_max_epi32(d_max, 0xFFFF, d_max, d);
-        _mm256_mask_storeu_epi16(static_cast<std::int16_t*>(dst) + kept, keep, _mm512_maskz_cvtepi32_epi16(0xFFFF, d));
-      } else {
-        _mm512_mask_storeu_epi32(static_cast<std::uint32_t*>(dst) + kept, keep, j);
-      }
+    const __m512i j = _mm512_maskz_compress_epi32(in, _mm512_add_epi32(_mm512_set1_epi32(static_cast<int>(q)), lane));
+    const std::uint32_t space = kept < room ? room - kept : 0u;
+    const __mmask16 keep = first_lanes16(n_in < space ? n_in : space);  // never past the slot
+    if constexpr (kRelative) {
+      const __m512i d = _mm512_maskz_sub_epi32(first_lanes16(n_in), j, vbase);
+      // The masked forms with all lanes on: the plain ones leave a lane undefined in
+      // GCC 12's headers, which -Wmaybe-uninitialized reports.
+      d_min = _mm512_mask_min_epi32(d_min, 0xFFFF, d_min, d);
+      d_max = _mm512_mask_max_epi32(d_max, 0xFFFF, d_max, d);
+      _mm256_mask_storeu_epi16(dst + kept, keep, _mm512_maskz_cvtepi32_epi16(0xFFFF, d));
+    } else {
+      _mm512_mask_storeu_epi32(dst + kept, keep, j);
     }
     kept += n_in;
   }
