@@ -6,6 +6,8 @@
 
 #include <cmath>
 #include <fstream>
+#include <stdexcept>
+#include <string>
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -17,12 +19,17 @@ namespace sph {
 
 namespace {
 
-// Resident memory of this process, bytes (/proc/self/statm).
+// Anonymous resident memory of this process, bytes: the heap, the mapped arrays and the
+// threads' stacks (RssAnon in /proc/self/status). Not the file-backed pages (the code of
+// libsph and libgomp), which the first run of a process faults in and which scale with no
+// particle count: with them in, the first size measured read about 25 bytes per particle
+// more at 5k than the same size run second (docs/performance.md).
 double resident_bytes() {
-  std::ifstream statm("/proc/self/statm");
-  long pages = 0, resident = 0;
-  statm >> pages >> resident;
-  return static_cast<double>(resident) * static_cast<double>(sysconf(_SC_PAGESIZE));
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line))
+    if (line.rfind("RssAnon:", 0) == 0) return 1024.0 * std::stod(line.substr(8));  // "RssAnon:  1234 kB"
+  throw std::runtime_error("/proc/self/status has no RssAnon line: cannot measure the memory per particle");
 }
 
 struct SceneAtSize {
