@@ -369,21 +369,40 @@ void Simulation<D>::derive(State<D>& s) {
 }
 
 // True if the lists built at fluid_r_built_ / wall_r_built_ still hold every pair that can
-// come within the support during the coming step: no two particles have closed in by more
-// than the skin less the step's own allowance. Exact (the displacements themselves, not a
-// bound from the largest speed), so any motion counts: integrators, XSPH, a test's edits.
+// come within the support during the coming step. A pair left out of the lists stood at
+// least support + skin apart at the build and has closed in by |d_a - d_b| since, d the
+// displacements; every such difference lies within the diameter of the set of all
+// displacements (fluid and walls), which is at most the diagonal of their bounding box and
+// at most twice the largest displacement. The lists hold while the smaller of those two
+// bounds plus the step's own allowance stays below the skin. A flow that moves as a whole
+// (the tongue of a dam break, the column falling behind it) closes no pair: the box bound
+// lets its lists live up to twice as many steps as the largest displacement alone. Exact
+// (the displacements themselves, not a bound from the largest speed), so any motion
+// counts: integrators, XSPH, a test's edits.
 template <int D>
 bool Simulation<D>::lists_still_hold(double step_skin) const {
   if (fluid_r_built_.size() != s_.fluid.size() || wall_r_built_.size() != s_.walls.size()) return false;
-  auto max_move2 = [](const VecArray<D>& now, const VecArray<D>& then) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  double lo0 = kInf, lo1 = kInf, lo2 = kInf, hi0 = -kInf, hi1 = -kInf, hi2 = -kInf, m2 = 0;
+  for (const auto* sets : {&s_.fluid.r, &s_.walls.r}) {
+    const VecArray<D>& now = *sets;
+    const VecArray<D>& then = sets == &s_.fluid.r ? fluid_r_built_ : wall_r_built_;
     const auto n = static_cast<long>(now.size());
-    double m2 = 0;
-#pragma omp parallel for schedule(static) reduction(max : m2)
-    for (long i = 0; i < n; ++i) m2 = std::max(m2, (now[i] - then[i]).squaredNorm());
-    return m2;
-  };
-  const double moved = std::sqrt(std::max(max_move2(s_.fluid.r, fluid_r_built_), max_move2(s_.walls.r, wall_r_built_)));
-  return 2.0 * moved + step_skin < s_.skin;
+#pragma omp parallel for schedule(static) reduction(min : lo0, lo1, lo2) reduction(max : hi0, hi1, hi2, m2)
+    for (long i = 0; i < n; ++i) {
+      const Vec<D> d = now[i] - then[i];
+      lo0 = std::min(lo0, d[0]), hi0 = std::max(hi0, d[0]);
+      if constexpr (D > 1) lo1 = std::min(lo1, d[1]), hi1 = std::max(hi1, d[1]);
+      if constexpr (D > 2) lo2 = std::min(lo2, d[2]), hi2 = std::max(hi2, d[2]);
+      m2 = std::max(m2, d.squaredNorm());
+    }
+  }
+  if (!(hi0 >= lo0)) return step_skin < s_.skin;  // no particles
+  double box2 = (hi0 - lo0) * (hi0 - lo0);
+  if constexpr (D > 1) box2 += (hi1 - lo1) * (hi1 - lo1);
+  if constexpr (D > 2) box2 += (hi2 - lo2) * (hi2 - lo2);
+  const double closing = std::min(std::sqrt(box2), 2.0 * std::sqrt(m2));
+  return closing + step_skin < s_.skin;
 }
 
 template <int D>
