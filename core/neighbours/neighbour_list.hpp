@@ -53,6 +53,32 @@ struct NeighbourList {
   }
 };
 
+// Particle i's relative list d[0, n) (core/neighbours/neighbour_list.hpp) as particle
+// indices in `out`, to whole 8-lane vectors (the lanes past n hold i), for a vectorised pair loop
+// (core/physics/rhs.hpp, add_pairs): with 2-byte entries in its own loop GCC 12 vectorises the pair loop in 16-byte
+// vectors, 2 doubles to a vector instead of 4 (40% slower, docs/performance.md).
+inline const std::uint32_t* absolute_list(const std::int16_t* d, std::uint32_t n, std::uint32_t i,
+                                          std::vector<std::uint32_t>& out) {
+  const std::uint32_t n_vec = (n + 7u) & ~7u;
+  if (out.size() < n_vec) out.resize(2 * n_vec);
+  const auto base = static_cast<std::int32_t>(i);
+  std::uint32_t* o = out.data();
+#pragma omp simd
+  for (std::uint32_t q = 0; q < n_vec; ++q) o[q] = static_cast<std::uint32_t>(base + (q < n ? d[q] : 0));
+  return o;
+}
+
+// Query i's list as absolute indices, to whole 8-lane vectors (the lanes past its length
+// hold valid indices, which a vectorised reader masks off): an absolute list's own entries
+// (kPadding valid values past the last list), a relative one decoded into `scratch`.
+inline const std::uint32_t* padded_indices(const NeighbourList& list, std::size_t i,
+                                           std::vector<std::uint32_t>& scratch) {
+  const std::uint32_t b = list.begin(i), n = list.end(i) - b;
+  if (n == 0) return nullptr;  // nothing read
+  return list.relative ? absolute_list(list.delta.data() + b, n, static_cast<std::uint32_t>(i), scratch)
+                       : list.index.data() + b;
+}
+
 namespace detail {
 
 // |x - y|^2 with explicit fused multiply-adds: the counting pass (vectorised) and the

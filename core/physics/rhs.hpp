@@ -251,21 +251,6 @@ template <int D, class K, class V, class Diff, class Tens, bool kCorrected, bool
   a.xs[0] += xs0, a.xs[1] += xs1, a.xs[2] += xs2;
 }
 
-// Particle i's relative list d[0, n) (core/neighbours/neighbour_list.hpp) as particle
-// indices in `out`, to whole 8-lane vectors (the lanes past n hold i), for add_pairs: with
-// 2-byte entries in its own loop GCC 12 vectorises the pair loop in 16-byte vectors, 2
-// doubles to a vector instead of 4 (40% slower, docs/performance.md).
-inline const std::uint32_t* absolute_list(const std::int16_t* d, std::uint32_t n, std::uint32_t i,
-                                          std::vector<std::uint32_t>& out) {
-  const std::uint32_t n_vec = (n + 7u) & ~7u;
-  if (out.size() < n_vec) out.resize(2 * n_vec);
-  const auto base = static_cast<std::int32_t>(i);
-  std::uint32_t* o = out.data();
-#pragma omp simd
-  for (std::uint32_t q = 0; q < n_vec; ++q) o[q] = static_cast<std::uint32_t>(base + (q < n ? d[q] : 0));
-  return o;
-}
-
 // kCorrected: the kernel gradient is A_a grad_a W_ab (s.gradient_correction) in the
 // continuity, pressure, artificial-viscosity, tensile and SPS terms.
 template <int D, class K, class V, class Diff, class Tens, bool kCorrected>
