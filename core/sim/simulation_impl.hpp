@@ -402,7 +402,63 @@ bool Simulation<D>::lists_still_hold(double step_skin) const {
   if constexpr (D > 1) box2 += (hi1 - lo1) * (hi1 - lo1);
   if constexpr (D > 2) box2 += (hi2 - lo2) * (hi2 - lo2);
   const double closing = std::min(std::sqrt(box2), 2.0 * std::sqrt(m2));
-  return closing + step_skin < s_.skin;
+  if (closing + step_skin < s_.skin) return true;
+  // Cell by cell (the build's grid, cells of side R = support + skin, which still index the
+  // particles: they are not re-sorted between builds). A pair whose cells are three or more
+  // apart along some axis stood at least 2R apart, and so may close in by up to
+  // support + 2 skin; the grid reaches two cells past the fluid (sort_neighbours), so a wall
+  // outside it stood at least 2R from every fluid particle too: the bound over all
+  // particles must stay below that.
+  const double radius = support_ + s_.skin;
+  if (!(closing + step_skin < radius + s_.skin)) return false;
+  // A pair whose cells are at most two apart along every axis stood at least R apart if it
+  // is not listed: it closes in by at most what the bounding boxes of the two cells'
+  // displacements allow, which must stay below the skin.
+  const CellGrid<D>& g = s_.grid;
+  const std::size_t nc = g.cell_count();
+  const auto& fs = s_.fluid_cells.start;
+  const auto& ws = s_.wall_cells.start;
+  if (fs.size() != nc + 1 || ws.size() != nc + 1) return false;
+  cell_lo_.resize(nc * D);
+  cell_hi_.resize(nc * D);
+  const auto ncl = static_cast<long>(nc);
+#pragma omp parallel for schedule(static)
+  for (long c = 0; c < ncl; ++c) {
+    Vec<D> lo = Vec<D>::Constant(kInf), hi = Vec<D>::Constant(-kInf);
+    for (std::uint32_t i = fs[c]; i < fs[c + 1]; ++i) {
+      const Vec<D> d = s_.fluid.r[i] - fluid_r_built_[i];
+      lo = lo.cwiseMin(d), hi = hi.cwiseMax(d);
+    }
+    for (std::uint32_t i = ws[c]; i < ws[c + 1]; ++i) {
+      const Vec<D> d = s_.walls.r[i] - wall_r_built_[i];
+      lo = lo.cwiseMin(d), hi = hi.cwiseMax(d);
+    }
+    for (int k = 0; k < D; ++k) cell_lo_[D * c + k] = lo[k], cell_hi_[D * c + k] = hi[k];
+  }
+  const std::array<int, 3>& dims = g.dims();
+  double worst2 = 0;
+#pragma omp parallel for schedule(static) reduction(max : worst2)
+  for (long a = 0; a < ncl; ++a) {
+    if (!(cell_hi_[D * a] >= cell_lo_[D * a])) continue;  // empty cell
+    int ca[3] = {0, 0, 0};
+    for (long rest = a, k = 0; k < D; ++k) ca[k] = static_cast<int>(rest % dims[k]), rest /= dims[k];
+    int lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+    for (int k = 0; k < D; ++k) lo[k] = std::max(ca[k] - 2, 0), hi[k] = std::min(ca[k] + 2, dims[k] - 1);
+    for (int z = lo[2]; z <= hi[2]; ++z)
+      for (int y = lo[1]; y <= hi[1]; ++y)
+        for (int x = lo[0]; x <= hi[0]; ++x) {
+          const long b = x + static_cast<long>(dims[0]) * (y + static_cast<long>(dims[1]) * z);
+          if (!(cell_hi_[D * b] >= cell_lo_[D * b])) continue;
+          double c2 = 0;
+          for (int k = 0; k < D; ++k) {
+            const double span =
+                std::max(cell_hi_[D * a + k] - cell_lo_[D * b + k], cell_hi_[D * b + k] - cell_lo_[D * a + k]);
+            c2 += span * span;
+          }
+          worst2 = std::max(worst2, c2);
+        }
+  }
+  return std::sqrt(worst2) + step_skin < s_.skin;
 }
 
 template <int D>
@@ -452,6 +508,10 @@ void Simulation<D>::sort_neighbours() {
     lo[d] = s_.periodic.lo[d] - radius;  // room for the halo copies
     hi[d] = s_.periodic.lo[d] + s_.periodic.length[d] + radius;
   }
+  // Kept lists: the grid reaches one cell further than the search needs, two past the
+  // fluid, so that a wall left outside it stood at least 2R from every fluid particle
+  // (lists_still_hold).
+  if (reuse) lo.array() -= radius, hi.array() += radius;
   s_.grid.cover(lo, hi, radius);
   f.gather(s_.grid.sort(f.r, s_.fluid_cells));
   s_.walls.gather(s_.grid.sort(s_.walls.r, s_.wall_cells));
