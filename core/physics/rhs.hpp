@@ -28,6 +28,7 @@
 #include <cmath>
 #include <cstdint>
 #include <type_traits>
+#include <vector>
 
 #include "core/physics/kernel_correction.hpp"
 #include "core/physics/riemann_pass.hpp"
@@ -314,25 +315,45 @@ void fluid_pass(State<D>& s, const K& k, const V& visc, const Diff& diff, const 
   s.max_accel = std::sqrt(max_acc2);
 }
 
+// Branch free and vectorised across each wall particle's fluid neighbours like the fluid
+// pass (whole 8-lane vectors, the lanes past the list masked off).
 template <int D, class K>
-void wall_pass(State<D>& s, const K& k) {
+void wall_pass(State<D>& s, const K& k_in) {
   ParticleSet<D>& w = s.walls;
   const ParticleSet<D>& f = s.fluid;
+  const K k = k_in;  // a local copy: read through a reference, GCC 12 does not vectorise
   const double support2 = k.support2;
+  const double *fr = flat_data<D>(f.r), *fv = flat_data<D>(f.v), *fm = f.m.data();
+  const double *wr = flat_data<D>(w.r), *wv = flat_data<D>(w.v);
   const auto binned = static_cast<long>(s.wall_cells.binned);
   const auto total = static_cast<long>(w.size());
-#pragma omp parallel for schedule(static)
-  for (long i = 0; i < binned; ++i) {
-    const Vec<D> ri = w.r[i], vi = w.v[i];
-    double drho = 0;
-    for (std::uint32_t q = s.wall_fluid.begin(i), e = s.wall_fluid.end(i); q < e; ++q) {
-      const std::uint32_t j = s.wall_fluid.at(i, q);
-      const Vec<D> dr = ri - f.r[j];
-      const double r2 = dr.squaredNorm();
-      if (r2 >= support2) continue;
-      drho += f.m[j] * (vi - f.v[j]).dot(dr) * k.grad_factor(std::sqrt(r2));
+#pragma omp parallel
+  {
+    std::vector<std::uint32_t> scratch;  // a relative list as indices (lists between two sets are absolute)
+#pragma omp for schedule(static)
+    for (long i = 0; i < binned; ++i) {
+      const auto ui = static_cast<std::size_t>(i);
+      const std::uint32_t n = s.wall_fluid.end(ui) - s.wall_fluid.begin(ui), n_vec = (n + 7u) & ~7u;
+      const std::uint32_t* idx = padded_indices(s.wall_fluid, ui, scratch);
+      const double *ri = wr + D * ui, *vi = wv + D * ui;
+      const double ri0 = ri[0], vi0 = vi[0];
+      const double ri1 = D > 1 ? ri[1] : 0.0, vi1 = D > 1 ? vi[1] : 0.0;
+      const double ri2 = D > 2 ? ri[2] : 0.0, vi2 = D > 2 ? vi[2] : 0.0;
+      double drho = 0;
+#pragma omp simd simdlen(8) reduction(+ : drho)
+      for (std::uint32_t q = 0; q < n_vec; ++q) {
+        const auto j = static_cast<std::int32_t>(idx[q]);
+        const double dr0 = ri0 - fr[D * j], dv0 = vi0 - fv[D * j];
+        double dr1 = 0, dv1 = 0, dr2 = 0, dv2 = 0;
+        if constexpr (D > 1) dr1 = ri1 - fr[D * j + 1], dv1 = vi1 - fv[D * j + 1];
+        if constexpr (D > 2) dr2 = ri2 - fr[D * j + 2], dv2 = vi2 - fv[D * j + 2];
+        const double r2 = dot3<D>(dr0, dr1, dr2, dr0, dr1, dr2);
+        const bool in = (q < n) & (r2 < support2) & (r2 > 0.0);
+        const double F = in ? grad_factor_inside(k, std::sqrt(r2)) : 0.0;
+        drho += fm[j] * dot3<D>(dv0, dv1, dv2, dr0, dr1, dr2) * F;
+      }
+      w.drhodt[ui] = drho;
     }
-    w.drhodt[i] = drho;
   }
   // Walls outside the grid have no fluid within reach.
   for (long i = binned; i < total; ++i) w.drhodt[i] = 0.0;
