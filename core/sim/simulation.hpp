@@ -152,8 +152,9 @@ class Simulation final : private Stepper<D> {
   // when they were built; empty while the lists are rebuilt every step (periodic axes,
   // shifting) or after particles were removed.
   VecArray<D> fluid_r_built_, wall_r_built_;
-  // lists_still_hold's scratch: each cell's bounding box of the displacements since the build (D per cell).
-  mutable std::vector<double> cell_lo_, cell_hi_;
+  // lists_still_hold's scratch: the bounding box of the displacements since the build per block of 2^D
+  // cells (D values per block, single precision rounded outwards).
+  mutable std::vector<float> block_lo_, block_hi_;
   PhaseTimes times_;
   std::string dt_criterion_;
 };

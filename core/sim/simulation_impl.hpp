@@ -412,47 +412,68 @@ bool Simulation<D>::lists_still_hold(double step_skin) const {
   const double radius = support_ + s_.skin;
   if (!(closing + step_skin < radius + s_.skin)) return false;
   // A pair whose cells are at most two apart along every axis stood at least R apart if it
-  // is not listed: it closes in by at most what the bounding boxes of the two cells'
-  // displacements allow, which must stay below the skin.
+  // is not listed: it closes in by at most what the bounding boxes of the displacements
+  // around the two allow, which must stay below the skin. The boxes are kept per block of
+  // 2 cells along each axis (a quarter of the cells in 2D, an eighth in 3D): two cells at
+  // most two apart lie in blocks at most one apart.
   const CellGrid<D>& g = s_.grid;
   const std::size_t nc = g.cell_count();
   const auto& fs = s_.fluid_cells.start;
   const auto& ws = s_.wall_cells.start;
   if (fs.size() != nc + 1 || ws.size() != nc + 1) return false;
-  cell_lo_.resize(nc * D);
-  cell_hi_.resize(nc * D);
-  const auto ncl = static_cast<long>(nc);
-#pragma omp parallel for schedule(static)
-  for (long c = 0; c < ncl; ++c) {
-    Vec<D> lo = Vec<D>::Constant(kInf), hi = Vec<D>::Constant(-kInf);
-    for (std::uint32_t i = fs[c]; i < fs[c + 1]; ++i) {
-      const Vec<D> d = s_.fluid.r[i] - fluid_r_built_[i];
-      lo = lo.cwiseMin(d), hi = hi.cwiseMax(d);
-    }
-    for (std::uint32_t i = ws[c]; i < ws[c + 1]; ++i) {
-      const Vec<D> d = s_.walls.r[i] - wall_r_built_[i];
-      lo = lo.cwiseMin(d), hi = hi.cwiseMax(d);
-    }
-    for (int k = 0; k < D; ++k) cell_lo_[D * c + k] = lo[k], cell_hi_[D * c + k] = hi[k];
-  }
   const std::array<int, 3>& dims = g.dims();
+  std::array<int, 3> bdims{1, 1, 1};
+  for (int k = 0; k < D; ++k) bdims[k] = (dims[k] + 1) / 2;
+  const long nb = static_cast<long>(bdims[0]) * bdims[1] * bdims[2];
+  block_lo_.resize(static_cast<std::size_t>(nb) * D);
+  block_hi_.resize(static_cast<std::size_t>(nb) * D);
+  auto coords = [](long id, const std::array<int, 3>& n, int* c) {
+    for (int k = 0; k < D; ++k) c[k] = static_cast<int>(id % n[k]), id /= n[k];
+  };
+#pragma omp parallel for schedule(static)
+  for (long blk = 0; blk < nb; ++blk) {
+    int cb[3] = {0, 0, 0};
+    coords(blk, bdims, cb);
+    Vec<D> lo = Vec<D>::Constant(kInf), hi = Vec<D>::Constant(-kInf);
+    for (int z = 2 * cb[2]; z < std::min(2 * cb[2] + 2, dims[2]); ++z)
+      for (int y = 2 * cb[1]; y < std::min(2 * cb[1] + 2, dims[1]); ++y)
+        for (int x = 2 * cb[0]; x < std::min(2 * cb[0] + 2, dims[0]); ++x) {
+          const long c = x + static_cast<long>(dims[0]) * (y + static_cast<long>(dims[1]) * z);
+          for (std::uint32_t i = fs[c]; i < fs[c + 1]; ++i) {
+            const Vec<D> d = s_.fluid.r[i] - fluid_r_built_[i];
+            lo = lo.cwiseMin(d), hi = hi.cwiseMax(d);
+          }
+          for (std::uint32_t i = ws[c]; i < ws[c + 1]; ++i) {
+            const Vec<D> d = s_.walls.r[i] - wall_r_built_[i];
+            lo = lo.cwiseMin(d), hi = hi.cwiseMax(d);
+          }
+        }
+    // Stored in single precision, rounded outwards (the box only grows): half the memory.
+    for (int k = 0; k < D; ++k) {
+      float l = static_cast<float>(lo[k]), u = static_cast<float>(hi[k]);
+      if (static_cast<double>(l) > lo[k]) l = std::nextafter(l, -std::numeric_limits<float>::infinity());
+      if (static_cast<double>(u) < hi[k]) u = std::nextafter(u, std::numeric_limits<float>::infinity());
+      block_lo_[D * blk + k] = l, block_hi_[D * blk + k] = u;
+    }
+  }
   double worst2 = 0;
 #pragma omp parallel for schedule(static) reduction(max : worst2)
-  for (long a = 0; a < ncl; ++a) {
-    if (!(cell_hi_[D * a] >= cell_lo_[D * a])) continue;  // empty cell
+  for (long a = 0; a < nb; ++a) {
+    if (!(block_hi_[D * a] >= block_lo_[D * a])) continue;  // no particles
     int ca[3] = {0, 0, 0};
-    for (long rest = a, k = 0; k < D; ++k) ca[k] = static_cast<int>(rest % dims[k]), rest /= dims[k];
+    coords(a, bdims, ca);
     int lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
-    for (int k = 0; k < D; ++k) lo[k] = std::max(ca[k] - 2, 0), hi[k] = std::min(ca[k] + 2, dims[k] - 1);
+    for (int k = 0; k < D; ++k) lo[k] = std::max(ca[k] - 1, 0), hi[k] = std::min(ca[k] + 1, bdims[k] - 1);
     for (int z = lo[2]; z <= hi[2]; ++z)
       for (int y = lo[1]; y <= hi[1]; ++y)
         for (int x = lo[0]; x <= hi[0]; ++x) {
-          const long b = x + static_cast<long>(dims[0]) * (y + static_cast<long>(dims[1]) * z);
-          if (!(cell_hi_[D * b] >= cell_lo_[D * b])) continue;
+          const long b = x + static_cast<long>(bdims[0]) * (y + static_cast<long>(bdims[1]) * z);
+          if (!(block_hi_[D * b] >= block_lo_[D * b])) continue;
           double c2 = 0;
           for (int k = 0; k < D; ++k) {
             const double span =
-                std::max(cell_hi_[D * a + k] - cell_lo_[D * b + k], cell_hi_[D * b + k] - cell_lo_[D * a + k]);
+                std::max(static_cast<double>(block_hi_[D * a + k]) - static_cast<double>(block_lo_[D * b + k]),
+                         static_cast<double>(block_hi_[D * b + k]) - static_cast<double>(block_lo_[D * a + k]));
             c2 += span * span;
           }
           worst2 = std::max(worst2, c2);
