@@ -5,6 +5,8 @@
 // some particle had moved more than half the skin since the build: there only the bound
 // on how far two particles can have closed in (the diameter of the displacements, not
 // twice the largest one) keeps them, and the brute force shows that it was right to.
+// Pressure probes, which find their particles through the build's grid cells, must read
+// what brute force gives.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -30,7 +32,7 @@ TEST_CASE("kept neighbour lists hold every pair within the support, also beyond 
   std::vector<Vec<2>> before(n_all);  // fluid positions by id before the step
   for (std::size_t i = 0; i < s.fluid.size(); ++i) before[s.fluid.id[i]] = s.fluid.r[i];
   std::vector<Vec<2>> at_build = before;  // the same at the lists' build (a build in the constructor saw these)
-  long steps = 0, kept_beyond_half_skin = 0, missing = 0;
+  long steps = 0, kept_beyond_half_skin = 0, missing = 0, wrong_probes = 0;
   while (s.t < 0.6) {
     for (std::size_t i = 0; i < s.fluid.size(); ++i) before[s.fluid.id[i]] = s.fluid.r[i];
     const long builds = sim.times().list_builds;
@@ -41,6 +43,21 @@ TEST_CASE("kept neighbour lists hold every pair within the support, also beyond 
     for (std::size_t i = 0; i < s.fluid.size(); ++i)
       moved = std::max(moved, (s.fluid.r[i] - at_build[s.fluid.id[i]]).norm());
     if (moved > 0.5 * s.skin) ++kept_beyond_half_skin;
+    // Point queries through the build's grid cells (pressure probes; mDBC's ghost nodes do
+    // the same) against brute force, at 16 points spread over the fluid.
+    for (std::size_t q = 0; q < 16; ++q) {
+      const Vec<2> x = s.fluid.r[(q * 7919) % s.fluid.size()] + Vec<2>(0.3 * scene.dx, 0.2 * scene.dx);
+      double num = 0, den = 0;
+      for (std::size_t j = 0; j < s.fluid.size(); ++j) {
+        const double r2 = (x - s.fluid.r[j]).squaredNorm();
+        if (r2 >= support2) continue;
+        const double wv = std::visit([&](const auto& k) { return k.w(std::sqrt(r2)); }, sim.model().kernel) *
+                          s.fluid.m[j] / s.fluid.rho[j];
+        num += s.fluid.p[j] * wv, den += wv;
+      }
+      const double p = sim.pressure_at(x);
+      if (!(std::abs(p - num / den) <= 1e-9 * std::max(1.0, std::abs(num / den)))) ++wrong_probes;
+    }
     for (std::size_t i = 0; i < s.fluid.size(); ++i) {
       std::set<std::uint32_t> fluid_listed, wall_listed;
       for (std::uint32_t q = s.fluid_fluid.begin(i); q < s.fluid_fluid.end(i); ++q)
@@ -59,6 +76,40 @@ TEST_CASE("kept neighbour lists hold every pair within the support, also beyond 
   MESSAGE(steps << " steps, " << sim.times().list_builds << " list builds, " << kept_beyond_half_skin
                 << " steps on lists kept while a particle had moved more than half the skin");
   CHECK(missing == 0);
+  CHECK(wrong_probes == 0);
   CHECK(kept_beyond_half_skin > 0);
   CHECK(sim.times().list_builds < steps / 2);
+}
+
+// A flow moving as a whole closes no pair, so the pair bound alone would keep its lists for
+// ever; but point queries through the build's grid cells (pressure probes, mDBC's ghost
+// nodes) miss particles that have left their cells' reach. Every particle moved by 1.2
+// skins at once: the next evaluation must rebuild, and a probe then reads what brute force
+// gives.
+TEST_CASE("a flow moved as a whole by more than the skin gets new lists: probes read right") {
+  const Scene scene = load_scene(std::string(SPH_SOURCE_DIR) + "/configs/dambreak_box.yaml", {"dx=0.06"});
+  Simulation<2> sim(scene);
+  for (int k = 0; k < 20; ++k) sim.advance();
+  auto& s = sim.state();
+  const long builds = sim.times().list_builds;
+  const Vec<2> shift(1.2 * s.skin, 0.0);
+  for (auto& x : s.fluid.r) x += shift;
+  for (auto& x : s.walls.r) x += shift;
+  sim.evaluate_derivatives();
+  CHECK(sim.times().list_builds == builds + 1);
+  const double support2 = std::visit([](const auto& k) { return k.support2; }, sim.model().kernel);
+  long wrong = 0;
+  for (std::size_t q = 0; q < s.fluid.size(); q += 7) {
+    const Vec<2> x = s.fluid.r[q] + Vec<2>(0.45 * scene.dx, 0.0);
+    double num = 0, den = 0;
+    for (std::size_t j = 0; j < s.fluid.size(); ++j) {
+      const double r2 = (x - s.fluid.r[j]).squaredNorm();
+      if (r2 >= support2) continue;
+      const double wv = std::visit([&](const auto& k) { return k.w(std::sqrt(r2)); }, sim.model().kernel) *
+                        s.fluid.m[j] / s.fluid.rho[j];
+      num += s.fluid.p[j] * wv, den += wv;
+    }
+    if (!(std::abs(sim.pressure_at(x) - num / den) <= 1e-9 * std::max(1.0, std::abs(num / den)))) ++wrong;
+  }
+  CHECK(wrong == 0);
 }

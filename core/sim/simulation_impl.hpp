@@ -375,10 +375,10 @@ void Simulation<D>::derive(State<D>& s) {
 // displacements (fluid and walls), which is at most the diagonal of their bounding box and
 // at most twice the largest displacement. The lists hold while the smaller of those two
 // bounds plus the step's own allowance stays below the skin. A flow that moves as a whole
-// (the tongue of a dam break, the column falling behind it) closes no pair: the box bound
-// lets its lists live up to twice as many steps as the largest displacement alone. Exact
-// (the displacements themselves, not a bound from the largest speed), so any motion
-// counts: integrators, XSPH, a test's edits.
+// (the tongue of a dam break, the column falling behind it) closes no pair, but no particle
+// may move more than a skin (grid queries, below): lists live up to twice as many steps as
+// with twice the largest displacement. Exact (the displacements themselves, not a bound
+// from the largest speed), so any motion counts: integrators, XSPH, a test's edits.
 template <int D>
 bool Simulation<D>::lists_still_hold(double step_skin) const {
   if (fluid_r_built_.size() != s_.fluid.size() || wall_r_built_.size() != s_.walls.size()) return false;
@@ -398,6 +398,10 @@ bool Simulation<D>::lists_still_hold(double step_skin) const {
     }
   }
   if (!(hi0 >= lo0)) return step_skin < s_.skin;  // no particles
+  // Queries of the grid's cells at a point (pressure probes, mDBC's ghost nodes) find a
+  // particle within the support of the point from its cell at the build: no particle may
+  // have moved a skin from it, during the coming step included.
+  if (!(std::sqrt(m2) + 0.5 * step_skin < s_.skin)) return false;
   double box2 = (hi0 - lo0) * (hi0 - lo0);
   if constexpr (D > 1) box2 += (hi1 - lo1) * (hi1 - lo1);
   if constexpr (D > 2) box2 += (hi2 - lo2) * (hi2 - lo2);
