@@ -21,6 +21,30 @@
 
 using namespace sph;
 
+namespace {
+
+// The pressure a probe at x should read: Shepard-normalised over all fluid particles within
+// the support, by brute force.
+double brute_pressure(const Simulation<2>& sim, const Vec<2>& x, double support2) {
+  const auto& f = sim.state().fluid;
+  double num = 0, den = 0;
+  for (std::size_t j = 0; j < f.size(); ++j) {
+    const double r2 = (x - f.r[j]).squaredNorm();
+    if (r2 >= support2) continue;
+    const double wv =
+        std::visit([&](const auto& k) { return k.w(std::sqrt(r2)); }, sim.model().kernel) * f.m[j] / f.rho[j];
+    num += f.p[j] * wv, den += wv;
+  }
+  return num / den;
+}
+
+bool reads_right(const Simulation<2>& sim, const Vec<2>& x, double support2) {
+  const double expected = brute_pressure(sim, x, support2);
+  return std::abs(sim.pressure_at(x) - expected) <= 1e-9 * std::max(1.0, std::abs(expected));
+}
+
+}  // namespace
+
 TEST_CASE("kept neighbour lists hold every pair within the support, also beyond half the skin") {
   // dx = 0.06 m: 1,100 fluid particles; to 0.6 s the tongue runs along the floor at up to
   // about 5 m/s while the column behind it falls.
@@ -47,16 +71,7 @@ TEST_CASE("kept neighbour lists hold every pair within the support, also beyond 
     // the same) against brute force, at 16 points spread over the fluid.
     for (std::size_t q = 0; q < 16; ++q) {
       const Vec<2> x = s.fluid.r[(q * 7919) % s.fluid.size()] + Vec<2>(0.3 * scene.dx, 0.2 * scene.dx);
-      double num = 0, den = 0;
-      for (std::size_t j = 0; j < s.fluid.size(); ++j) {
-        const double r2 = (x - s.fluid.r[j]).squaredNorm();
-        if (r2 >= support2) continue;
-        const double wv = std::visit([&](const auto& k) { return k.w(std::sqrt(r2)); }, sim.model().kernel) *
-                          s.fluid.m[j] / s.fluid.rho[j];
-        num += s.fluid.p[j] * wv, den += wv;
-      }
-      const double p = sim.pressure_at(x);
-      if (!(std::abs(p - num / den) <= 1e-9 * std::max(1.0, std::abs(num / den)))) ++wrong_probes;
+      if (!reads_right(sim, x, support2)) ++wrong_probes;
     }
     for (std::size_t i = 0; i < s.fluid.size(); ++i) {
       std::set<std::uint32_t> fluid_listed, wall_listed;
@@ -101,15 +116,7 @@ TEST_CASE("a flow moved as a whole by more than the skin gets new lists: probes 
   long wrong = 0;
   for (std::size_t q = 0; q < s.fluid.size(); q += 7) {
     const Vec<2> x = s.fluid.r[q] + Vec<2>(0.45 * scene.dx, 0.0);
-    double num = 0, den = 0;
-    for (std::size_t j = 0; j < s.fluid.size(); ++j) {
-      const double r2 = (x - s.fluid.r[j]).squaredNorm();
-      if (r2 >= support2) continue;
-      const double wv = std::visit([&](const auto& k) { return k.w(std::sqrt(r2)); }, sim.model().kernel) *
-                        s.fluid.m[j] / s.fluid.rho[j];
-      num += s.fluid.p[j] * wv, den += wv;
-    }
-    if (!(std::abs(sim.pressure_at(x) - num / den) <= 1e-9 * std::max(1.0, std::abs(num / den)))) ++wrong;
+    if (!reads_right(sim, x, support2)) ++wrong;
   }
   CHECK(wrong == 0);
 }
