@@ -1,5 +1,6 @@
 // The one list of built-in plugins. Registration is explicit (no self-registering
 // statics), so the linker cannot drop any; tests/test_registry.cpp checks the list.
+#include <cmath>
 #include <map>
 #include <memory>
 #include <stdexcept>
@@ -20,6 +21,7 @@
 #include "plugins/filters/mls.hpp"
 #include "plugins/filters/no_filter.hpp"
 #include "plugins/filters/shepard.hpp"
+#include "plugins/friction/wall_friction.hpp"
 #include "plugins/integrators/beeman.hpp"
 #include "plugins/integrators/predictor_corrector.hpp"
 #include "plugins/integrators/symplectic.hpp"
@@ -624,6 +626,43 @@ void register_shifting(Registry& r) {
          }});
 }
 
+void register_wall_friction(Registry& r) {
+  r.add({.slot = "wall_friction",
+         .name = "none",
+         .summary = "the walls act on the fluid only through the wall model's pair terms",
+         .reference = "",
+         .params = {},
+         .dimensions = {2, 3},
+         .make = [](const Params&, const BuildContext& c) {
+           return for_run_dimension(c.dimension, [](auto d) {
+             return std::any(std::shared_ptr<WallFriction<d()>>(std::make_shared<NoWallFriction<d()>>()));
+           });
+         }});
+  r.add({.slot = "wall_friction",
+         .name = "log_law",
+         .summary = "turbulent wall shear stress rho u*^2 from the smooth-wall log law (viscous sublayer below y+_c), "
+                    "sampled per element of the wall surface and spread over the fluid by kernel weights",
+         .reference = "Launder & Spalding (1974), wall functions; plugins/friction/wall_friction.hpp",
+         .params =
+             {Field::real("nu", "the fluid's kinematic viscosity (water at 20 C: 1e-6)", "m^2/s")
+                  .def("1e-6")
+                  .range(0.0, {})
+                  .positive(),
+              Field::real("kappa", "von Karman constant").def("0.41").range(0.0, 1.0).positive(),
+              Field::real("b", "the log law's additive constant, smooth walls (5.0-5.5)").def("5.2").range(0.0, 20.0)},
+         .dimensions = {2, 3},
+         .make =
+             [](const Params& p, const BuildContext& c) {
+               const double row = c.bcc ? 0.5 * c.dx : c.dx;
+               const double cell = std::pow(c.dx, c.dimension) / (c.bcc ? 2.0 : 1.0);
+               return for_run_dimension(c.dimension, [&](auto d) {
+                 return std::any(std::shared_ptr<WallFriction<d()>>(
+                     std::make_shared<LogLawWallFriction<d()>>(p.real("nu"), p.real("kappa"), p.real("b"), cell, row)));
+               });
+             },
+         .reads_wall_surface = true});
+}
+
 void register_integrators(Registry& r) {
   r.add({.slot = "integrator",
          .name = "predictor_corrector",
@@ -716,6 +755,7 @@ Registry make_builtin_registry() {
   r.add_slot("xsph", "transport-velocity correction");
   r.add_slot("riemann_solver", "Riemann-solver SPH: the pair's pressure and density rate");
   r.add_slot("shifting", "particle shifting after each step");
+  r.add_slot("wall_friction", "shear stress of the walls on the fluid");
   r.add_slot("integrator", "time integration scheme");
   r.add_slot("time_step", "time-step control");
   register_kernels(r);
@@ -733,6 +773,7 @@ Registry make_builtin_registry() {
   register_xsph(r);
   register_riemann(r);
   register_shifting(r);
+  register_wall_friction(r);
   register_integrators(r);
   register_time_steps(r);
   return r;

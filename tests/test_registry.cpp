@@ -49,6 +49,7 @@ const std::map<std::string, std::vector<std::string>> kExpectedPlugins = {
     {"tensile_correction", {"monaghan", "none"}},
     {"time_step", {"fixed", "variable"}},
     {"viscosity", {"artificial", "laminar", "laminar_sps", "none"}},
+    {"wall_friction", {"log_law", "none"}},
     {"xsph", {"monaghan", "none"}},
 };
 
@@ -227,6 +228,14 @@ void check_product(const std::string& slot, const std::string& name, const std::
         CHECK(s.walls.rho[0] == doctest::Approx(c.rho0));
         CHECK(s.walls.rho[1] == doctest::Approx(1010.0));
       }
+      return;
+    }
+    if (slot == "wall_friction") {
+      const auto* w = std::any_cast<std::shared_ptr<WallFriction<D>>>(&made);
+      REQUIRE(w != nullptr);
+      REQUIRE(*w != nullptr);
+      CHECK((*w)->active() == (name == "log_law"));
+      CHECK((*w)->uses_wall_geometry() == (name == "log_law"));
       return;
     }
     if (slot == "integrator") {

@@ -3,7 +3,7 @@
 // torque): minus the sum over fluid particles a of m_a times the acceleration their wall
 // neighbours b there give them, from the fluid pass's own pair terms (core/physics/rhs.hpp:
 // pressure, artificial or laminar viscosity, tensile term; no kernel correction, walls
-// carry no SPS stress).
+// carry no SPS stress) and the wall friction's drag (plugins/friction).
 // With dynamic boundary particles those terms are antisymmetric, so this is exactly the
 // momentum the fluid gives the walls. Per-particle shares are summed in index order:
 // the same bits on any thread count.
@@ -13,6 +13,7 @@
 
 #include "core/physics/rhs.hpp"
 #include "core/sim/state.hpp"
+#include "plugins/friction/wall_friction.hpp"
 
 namespace sph {
 
@@ -38,6 +39,7 @@ std::vector<std::array<double, 6>> body_loads(const State<D>& s, const Kernel<D>
         using Tn = std::decay_t<decltype(tens)>;
         const detail::PairSource<D> walls(s.walls);
         const NoDiffusion diff;
+        const bool friction = !s.wall_friction.empty();
         double inv_wdp = 0;
         if constexpr (Tn::kActive) inv_wdp = 1.0 / k.w(tens.dp);
 #pragma omp parallel
@@ -53,6 +55,13 @@ std::vector<std::array<double, 6>> body_loads(const State<D>& s, const Kernel<D>
               detail::PairSums<D> a = detail::own_values(f, static_cast<std::size_t>(i));
               detail::add_pairs<D, K, V, NoDiffusion, Tn, false, false, false>(
                   k, visc, diff, tens, inv_wdp, static_cast<std::uint32_t>(i), a, walls, one, 1);
+              if (friction) {  // the wall function's drag of element b (plugins/friction)
+                const double r = (f.r[i] - s.walls.r[b]).norm();
+                if (r < k.support) {
+                  const Vec<D> drag = wall_friction_accel<D>(s, k, static_cast<std::size_t>(i), b, r);
+                  for (int d = 0; d < D; ++d) a.acc[d] += drag[d];
+                }
+              }
               // The pair's force on b, applied at r_b; 2D vectors embedded as (x, 0, z).
               double F[3] = {0, 0, 0}, r[3] = {0, 0, 0};
               for (int d = 0; d < D; ++d) {

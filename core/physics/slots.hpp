@@ -85,6 +85,18 @@ class BoundaryModel {
   virtual void add_wall_forces(State<D>&) const {}
 };
 
+// Wall friction (plugins/friction): a shear stress of the walls on the fluid, added to the
+// fluid's dvdt after the fluid pass (and the repulsive walls' forces), raising s.max_accel.
+template <int D>
+class WallFriction {
+ public:
+  virtual ~WallFriction() = default;
+  virtual bool active() const = 0;  // false: add_forces() does nothing (no pass, no array)
+  // Whether it reads the wall geometry (State::wall_surface: normals, distances).
+  virtual bool uses_wall_geometry() const { return false; }
+  virtual void add_forces(State<D>& s, const Kernel<D>& kernel) const = 0;
+};
+
 // What an integrator may ask of the simulation.
 template <int D>
 class Stepper {

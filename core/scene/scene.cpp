@@ -162,6 +162,7 @@ std::vector<Field> scene_schema(int dim) {
            Field::plugin("tensile_correction", "tensile_correction", "tensile-instability correction", "none"),
            Field::plugin("shifting", "shifting", "particle shifting after each step", "none"),
            Field::plugin("boundary", "boundary", "wall model", "dbc"),
+           Field::plugin("wall_friction", "wall_friction", "shear stress of the walls (wall function)", "none"),
            Field::plugin("xsph", "xsph", "XSPH correction", "none"),
            Field::plugin("riemann_solver", "riemann_solver", "Riemann-solver SPH (pressure and density rate)", "none")})
           .def("{}"),
@@ -396,18 +397,20 @@ void check_combinations(const YAML::Node& res, const YAML::Node& raw, const std:
       issues.push_back(issue);
     }
   }
-  // A wall model that reads the wall surface cannot take a solid that has none.
-  if (const PluginEntry* b = registry.find("boundary", chosen("physics.boundary")); b && b->reads_wall_surface) {
-    const YAML::Node solids = node_at(res, "geometry.solids");
-    for (std::size_t k = 0; solids.IsSequence() && k < solids.size(); ++k)
-      if (solids[k]["shape"] && solids[k]["shape"].as<std::string>() == "file")
-        issues.push_back(issue_at(label, node_at(raw, "geometry.solids")[k],
-                                  fmt::format("geometry.solids[{}].shape", k),
-                                  fmt::format("the wall model '{}' reads the wall surface (normals, distances), which "
-                                              "particles from a file do not give: use a box, plane or cylinder, or "
-                                              "another physics.boundary (dbc)",
-                                              b->name)));
-  }
+  // A wall model or wall friction that reads the wall surface cannot take a solid that has none.
+  for (const char* slot : {"boundary", "wall_friction"})
+    if (const PluginEntry* b = registry.find(slot, chosen(std::string("physics.") + slot));
+        b && b->reads_wall_surface) {
+      const YAML::Node solids = node_at(res, "geometry.solids");
+      for (std::size_t k = 0; solids.IsSequence() && k < solids.size(); ++k)
+        if (solids[k]["shape"] && solids[k]["shape"].as<std::string>() == "file")
+          issues.push_back(
+              issue_at(label, node_at(raw, "geometry.solids")[k], fmt::format("geometry.solids[{}].shape", k),
+                       fmt::format("physics.{} '{}' reads the wall surface (normals, distances), which "
+                                   "particles from a file do not give: use a box, plane or cylinder, or "
+                                   "another physics.{} ({})",
+                                   slot, b->name, slot, std::string(slot) == "boundary" ? "dbc" : "none")));
+    }
   if (chosen("physics.energy") != "thermal")
     for (const auto& f : res["output"]["fields"])
       if (f.as<std::string>() == "energy")

@@ -42,6 +42,7 @@ struct Model {
   std::shared_ptr<BoundaryModel<D>> boundary;
   std::shared_ptr<DensityFilter<D>> filter;
   std::shared_ptr<ParticleShifting<D>> shifting;
+  std::shared_ptr<WallFriction<D>> friction;
   std::shared_ptr<Integrator<D>> integrator;
   std::shared_ptr<TimeStepControl<D>> time_step;
 };

@@ -51,6 +51,7 @@ Simulation<D>::Simulation(const Scene& scene) : scene_(scene) {
   model_.filter = reg.build<std::shared_ptr<DensityFilter<D>>>("density_filter", phys["density_filter"], ctx);
   model_.shifting = reg.build<std::shared_ptr<ParticleShifting<D>>>("shifting", phys["shifting"], ctx);
   model_.boundary = reg.build<std::shared_ptr<BoundaryModel<D>>>("boundary", phys["boundary"], ctx);
+  model_.friction = reg.build<std::shared_ptr<WallFriction<D>>>("wall_friction", phys["wall_friction"], ctx);
   model_.xsph = reg.build<XsphSettings>("xsph", phys["xsph"], ctx);
   model_.riemann = reg.build<RiemannSettings>("riemann_solver", phys["riemann_solver"], ctx);
   model_.integrator = reg.build<std::shared_ptr<Integrator<D>>>("integrator", r["integrator"], ctx);
@@ -138,14 +139,15 @@ Simulation<D>::Simulation(const Scene& scene) : scene_(scene) {
     s_.walls.m[i] = rho * cell_volume;
   }
   const auto& fields = scene.output_fields;
-  const bool geometry =
-      model_.boundary->uses_wall_geometry() || std::find(fields.begin(), fields.end(), "normal") != fields.end();
+  const bool reads_surface = model_.boundary->uses_wall_geometry() || model_.friction->uses_wall_geometry();
+  const bool geometry = reads_surface || std::find(fields.begin(), fields.end(), "normal") != fields.end();
   if (geometry) {
     for (std::size_t k = 0; k < scene.solids.size(); ++k)
-      if (!has_surface(scene.solids[k].shape) && model_.boundary->uses_wall_geometry())
-        throw SceneError({SceneIssue{scene.file, 0, 0, fmt::format("geometry.solids[{}].shape", k),
-                                     "the wall model reads the wall surface (normals, distances), which particles "
-                                     "from a file do not give: use a box, plane or cylinder, or boundary: dbc"}});
+      if (!has_surface(scene.solids[k].shape) && reads_surface)
+        throw SceneError(
+            {SceneIssue{scene.file, 0, 0, fmt::format("geometry.solids[{}].shape", k),
+                        "the wall model or wall friction reads the wall surface (normals, distances), which particles "
+                        "from a file do not give: use a box, plane or cylinder, or boundary: dbc"}});
     // The tank's wall surface lies half a row spacing inside its inner wall rows (rows are
     // dx apart on a cubic lattice, dx/2 on a bcc one): where the walls' own volume ends;
     // a solid's, half a row outside its particles.
@@ -343,6 +345,7 @@ void Simulation<D>::rhs(State<D>& s) {
   compute_rhs<D>(s, model_.kernel, model_.viscosity, model_.diffusion, model_.tensile, model_.xsph,
                  model_.boundary->walls_evolve_density(s), model_.correction, model_.riemann);
   model_.boundary->add_wall_forces(s);
+  model_.friction->add_forces(s, model_.kernel);
   if (s.thermal()) compute_energy_rate<D>(s, model_.kernel, model_.viscosity);
 }
 

@@ -69,6 +69,9 @@ struct State {
   // vector to the nearest point of the wall surface (half a row spacing inside the
   // inner wall rows: dx/2 on a cubic lattice, dx/4 on a bcc one). Its direction is the wall normal into the fluid.
   std::size_t wall_surface_field = kNoField;
+  // Wall friction (plugins/friction), only with one on: per wall particle, the drag
+  // coefficient k_i of its surface element (m^(D+1)/s; 0: none), from the last evaluation.
+  std::vector<double> wall_friction;
   bool has_wall_geometry() const { return wall_surface_field != kNoField; }
   Vec<D> wall_surface(std::size_t i) const {
     Vec<D> v;
@@ -133,6 +136,13 @@ template <class T, int D>
 void fill_fluid_halo(std::vector<T>& field, const State<D>& s) {
   const std::size_t owned = s.fluid_owned();
   for (std::size_t k = 0; k < s.fluid_halo.copies(); ++k) field[owned + k] = field[s.fluid_halo.source[k]];
+}
+
+// The same for a per-wall-particle quantity (indexed like s.walls) and the walls' halo.
+template <class T, int D>
+void fill_wall_halo(std::vector<T>& field, const State<D>& s) {
+  const std::size_t owned = s.walls_owned();
+  for (std::size_t k = 0; k < s.wall_halo.copies(); ++k) field[owned + k] = field[s.wall_halo.source[k]];
 }
 
 // sum_b weight(b) W_ab over the neighbours b (in `set`) that `list` holds for particle i

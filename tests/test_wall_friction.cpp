@@ -1,0 +1,150 @@
+// The log-law wall friction (plugins/friction/wall_friction.hpp):
+// - the friction velocity solves the wall function: U/u* = y+ in the viscous sublayer,
+//   ln(y+)/kappa + B above it, the two meeting at y+_c;
+// - a layer sliding along a periodic channel's floor loses momentum at the rate
+//   rho u*^2 per unit length of floor, with u* of the wall function at the mean distance
+//   of the fluid the floor's elements sample (computed here by brute force over the
+//   particles), and against its motion; a layer at rest has none;
+// - over 0.1 s the friction only removes momentum and kinetic energy, no faster than
+//   the starting rate.
+#include <cmath>
+#include <string>
+
+#include <doctest/doctest.h>
+
+#include "core/scene/scene.hpp"
+#include "core/sim/simulation.hpp"
+#include "plugins/friction/wall_friction.hpp"
+
+using namespace sph;
+
+namespace {
+
+// A water layer 0.28 m deep over a floor, periodic along x (period L = 0.6 m).
+std::string channel(double u) {
+  return R"(
+schema_version: 1
+dimension: 2
+dx: 0.02
+h_over_dx: 1.3
+lattice: cubic
+fluid: {rho0: 1000, c0_coefficient: 10}
+domain: {min: [0, -0.2], max: [0.6, 1.0], periodic: [x]}
+geometry:
+  tank: {min: [0, 0], max: [0.6, 1.0], layers: 3}
+  fluid_blocks:
+    - {min: [0, 0.02], max: [0.6, 0.3], velocity: [)" +
+         std::to_string(u) + R"(, 0]}
+physics: {viscosity: none}
+end_time: 1.0
+output: {frames: false}
+)";
+}
+
+double momentum_x(const ParticleSet<2>& f) {
+  double p = 0;
+  for (std::size_t i = 0; i < f.size(); ++i) p += f.m[i] * f.v[i][0];
+  return p;
+}
+
+double kinetic(const ParticleSet<2>& f) {
+  double e = 0;
+  for (std::size_t i = 0; i < f.size(); ++i) e += 0.5 * f.m[i] * f.v[i].squaredNorm();
+  return e;
+}
+
+// The fluid's total x force, sum m_a dv_a/dt.
+double force_x(Simulation<2>& sim) {
+  sim.evaluate_derivatives();
+  const auto& f = sim.state().fluid;
+  double fx = 0;
+  for (std::size_t i = 0; i < sim.state().fluid_owned(); ++i) fx += f.m[i] * f.dvdt[i][0];
+  return fx;
+}
+
+}  // namespace
+
+TEST_CASE("the friction velocity solves the smooth-wall law") {
+  const double kappa = 0.41, b = 5.2, nu = 1e-6;
+  const double yc = wall_function_crossing(kappa, b);
+  CHECK(yc == doctest::Approx(std::log(yc) / kappa + b).epsilon(1e-12));
+  CHECK(yc > 10.5);
+  CHECK(yc < 11.5);
+  for (double U : {1e-4, 1e-3, 0.1, 1.0, 3.0})
+    for (double y : {1e-4, 1e-3, 5e-3, 2e-2}) {
+      const double us = friction_velocity(U, y, nu, kappa, b, yc);
+      REQUIRE(us > 0.0);
+      const double yp = y * us / nu;
+      const double law = yp <= yc ? yp : std::log(yp) / kappa + b;
+      CHECK(U / us == doctest::Approx(law).epsilon(1e-9));
+    }
+  // Continuous across the sublayer's edge: just below and above U(y+_c).
+  const double y = 1e-3, u_c = yc * yc * nu / y;  // U where y+ = y+_c on the laminar branch
+  CHECK(friction_velocity(0.999999 * u_c, y, nu, kappa, b, yc) ==
+        doctest::Approx(friction_velocity(1.000001 * u_c, y, nu, kappa, b, yc)).epsilon(1e-5));
+  CHECK(friction_velocity(0.0, y, nu, kappa, b, yc) == 0.0);
+}
+
+TEST_CASE("a layer sliding over the floor loses rho u*^2 per unit length of floor") {
+  const double U = 1.0, L = 0.6, dx = 0.02;
+  const Scene plain = load_scene_text(channel(U), "channel.yaml");
+  const Scene rough = load_scene_text(channel(U), "channel.yaml", {"physics.wall_friction=log_law"});
+  Simulation<2> a(plain), b(rough);
+  const double drag = force_x(b) - force_x(a);  // the pair terms' x force cancels by symmetry
+
+  // The mean distance from the floor's surface of the fluid that one floor element
+  // samples, by kernel weight, by brute force over the fluid and its periodic images.
+  const auto& s = b.state();
+  const WendlandQuintic<2> k(s.h);
+  double sum_w = 0, sum_y = 0, sum_m = 0;
+  std::size_t element = s.walls.size();
+  for (std::size_t i = 0; i < s.walls.size(); ++i)
+    if (s.wall_surface(i).norm() < dx && s.wall_surface(i)[1] > 0 && std::abs(s.walls.r[i][0] - 0.3) < 0.5 * dx)
+      element = i;
+  REQUIRE(element < s.walls.size());
+  const Vec<2> ri = s.walls.r[element], surface = ri + s.wall_surface(element);
+  for (std::size_t j = 0; j < s.fluid_owned(); ++j)
+    for (double shift : {-L, 0.0, L}) {
+      const Vec<2> rj = s.fluid.r[j] + Vec<2>(shift, 0);
+      const double r = (rj - ri).norm();
+      if (r >= k.support) continue;
+      const double w = k.w(r);
+      sum_w += s.fluid.m[j] / s.fluid.rho[j] * w;
+      sum_m += s.fluid.m[j] * w;
+      sum_y += s.fluid.m[j] / s.fluid.rho[j] * w * (rj[1] - surface[1]);
+    }
+  const double y = sum_y / sum_w, rho = sum_m / sum_w;
+  const double us = friction_velocity(U, y, 1e-6, 0.41, 5.2, wall_function_crossing(0.41, 5.2));
+  MESSAGE("sampled y = ", y, " m, u* = ", us, " m/s, drag = ", drag, " N/m, rho u*^2 L = ", rho * us * us * L);
+  CHECK(y > 0.5 * dx);
+  CHECK(y < 2.6 * dx);
+  CHECK(drag < 0.0);
+  CHECK(-drag == doctest::Approx(rho * us * us * L).epsilon(1e-6));
+
+  // A layer at rest: no element has a drag coefficient.
+  const Scene still = load_scene_text(channel(0.0), "channel.yaml", {"physics.wall_friction=log_law"});
+  Simulation<2> c(still);
+  c.evaluate_derivatives();
+  for (double k_i : c.state().wall_friction) CHECK(k_i == 0.0);
+}
+
+TEST_CASE("friction only takes momentum and energy from the layer, no faster than at the start") {
+  const Scene plain = load_scene_text(channel(1.0), "channel.yaml");
+  const Scene rough = load_scene_text(channel(1.0), "channel.yaml", {"physics.wall_friction=log_law"});
+  Simulation<2> a(plain), b(rough);
+  const double rate = force_x(b) - force_x(a);  // N/m at the start, < 0
+  const double p0 = momentum_x(b.state().fluid);
+  double e_gap = 0;
+  for (int k = 1; k <= 4; ++k) {
+    a.run_until(0.025 * k);
+    b.run_until(0.025 * k);
+    CHECK(momentum_x(b.state().fluid) < momentum_x(a.state().fluid));
+    CHECK(kinetic(b.state().fluid) < kinetic(a.state().fluid));
+    e_gap = kinetic(a.state().fluid) - kinetic(b.state().fluid);
+  }
+  const double lost = momentum_x(a.state().fluid) - momentum_x(b.state().fluid);
+  MESSAGE("momentum lost to friction in 0.1 s: ", lost, " N s/m (starting rate x 0.1 s: ", -0.1 * rate, "), of ", p0,
+          "; kinetic energy lost: ", e_gap, " J/m");
+  CHECK(lost > 0.5 * -0.1 * rate);
+  CHECK(lost < 1.01 * -0.1 * rate);
+}
