@@ -10,7 +10,8 @@
 # alpha = 0.2 and 0.3 (docs/validation.md runs both: --set physics.viscosity.alpha=0.3).
 # No public data file of the experiment exists.
 # Scheme: the recommended one of docs/validation.md (Wendland, h = 1.3 dx, Tait,
-# c0 = 20 sqrt(g H), Fourtakas diffusion 0.1, DBC, Verlet) with the thesis' alpha.
+# c0 = 20 sqrt(g H), Fourtakas diffusion 0.1, DBC, log-law wall friction, Verlet) with
+# the thesis' alpha.
 schema_version: 1
 name: cruchaga_g2
 dimension: 2
@@ -36,6 +37,7 @@ physics:
   viscosity: {type: artificial, alpha: 0.2, beta: 0}
   density_diffusion: {type: fourtakas, delta: 0.1}
   boundary: dbc
+  wall_friction: log_law  # the floor's turbulent shear stress (plugins/friction)
 integrator: {type: verlet, euler_every: 40}
 time_step: {type: variable, cfl: 0.2}
 end_time: 0.25

@@ -8,7 +8,8 @@
 # Data: ../shared/reference/koshizuka_oka_1996_front.csv, Z = x/L against T = t sqrt(2g/L),
 # digitised from their figure, to T = 3.1 (t = 0.27 s), before the front reaches the far wall.
 # Scheme: the recommended one of docs/validation.md (Wendland, h = 1.3 dx, Tait,
-# c0 = 20 sqrt(g H), artificial viscosity 0.02, Fourtakas diffusion 0.1, DBC, Verlet).
+# c0 = 20 sqrt(g H), artificial viscosity 0.02, Fourtakas diffusion 0.1, DBC, log-law
+# wall friction, Verlet).
 schema_version: 1
 name: koshizuka_oka
 dimension: 2
@@ -34,6 +35,7 @@ physics:
   viscosity: {type: artificial, alpha: 0.02, beta: 0}
   density_diffusion: {type: fourtakas, delta: 0.1}
   boundary: dbc
+  wall_friction: log_law  # the floor's turbulent shear stress (plugins/friction)
 integrator: {type: verlet, euler_every: 40}
 time_step: {type: variable, cfl: 0.2}
 end_time: 0.3

@@ -22,7 +22,8 @@
 # the thesis' table 6.4 (../shared/reference/thesis_front_positions.csv): arrival at the
 # water-level probes 0.865, 1.114 and 1.3625 m from the back wall, with alpha = 0.1.
 # Scheme: the recommended one of docs/validation.md (Wendland, h = 1.3 dx, Tait,
-# c0 = 20 sqrt(g H), artificial viscosity 0.02, Fourtakas diffusion 0.1, DBC, Verlet).
+# c0 = 20 sqrt(g H), artificial viscosity 0.02, Fourtakas diffusion 0.1, DBC, log-law
+# wall friction, Verlet).
 schema_version: 1
 name: lobovsky_h300
 dimension: 2
@@ -48,6 +49,7 @@ physics:
   viscosity: {type: artificial, alpha: 0.02, beta: 0}
   density_diffusion: {type: fourtakas, delta: 0.1}
   boundary: dbc
+  wall_friction: log_law  # the floor's turbulent shear stress (plugins/friction)
 integrator: {type: verlet, euler_every: 40}
 time_step: {type: variable, cfl: 0.2}
 end_time: 0.8

@@ -45,6 +45,7 @@ physics:
   viscosity: {type: artificial, alpha: 0.02, beta: 0}
   density_diffusion: {type: fourtakas, delta: 0.1}
   boundary: dbc
+  wall_friction: log_law  # the floor's turbulent shear stress (plugins/friction)
 integrator: {type: verlet, euler_every: 40}
 time_step: {type: variable, cfl: 0.2}
 end_time: 0.8

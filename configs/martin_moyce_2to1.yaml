@@ -13,7 +13,8 @@
 # Data: ../shared/reference/martin_moyce_1952_2to1.csv (Table 2, Z = x/a against
 # T = t sqrt(2g/a)) and martin_moyce_1952_2to1_fig3_digitized.csv (figure 3, to Z = 14).
 # Scheme: the recommended one of docs/validation.md (Wendland, h = 1.3 dx, Tait,
-# c0 = 20 sqrt(g H), artificial viscosity 0.02, Fourtakas diffusion 0.1, DBC, Verlet).
+# c0 = 20 sqrt(g H), artificial viscosity 0.02, Fourtakas diffusion 0.1, DBC, log-law
+# wall friction, Verlet).
 schema_version: 1
 name: martin_moyce_2to1
 dimension: 2
@@ -39,6 +40,7 @@ physics:
   viscosity: {type: artificial, alpha: 0.02, beta: 0}
   density_diffusion: {type: fourtakas, delta: 0.1}
   boundary: dbc
+  wall_friction: log_law  # the floor's turbulent shear stress (plugins/friction)
 integrator: {type: verlet, euler_every: 40}
 time_step: {type: variable, cfl: 0.2}
 end_time: 0.5

@@ -23,7 +23,8 @@
 # 0.8505 m; z = 0.186 m on the top), centred on the first fluid layer as a flush sensor
 # sees it (with DBC the fluid stands about h off the wall particles' surface).
 # Scheme: the recommended one of docs/validation.md (Wendland, h = 1.3 dx, Tait,
-# c0 = 20 sqrt(g H), artificial viscosity 0.02, Fourtakas diffusion 0.1, DBC, Verlet).
+# c0 = 20 sqrt(g H), artificial viscosity 0.02, Fourtakas diffusion 0.1, DBC, log-law
+# wall friction, Verlet).
 # docs/validation.md ("SPHERIC test 2") gives the comparison, the particle count and the
 # run time.
 schema_version: 1
@@ -56,6 +57,7 @@ physics:
   viscosity: {type: artificial, alpha: 0.02, beta: 0}
   density_diffusion: {type: fourtakas, delta: 0.1}
   boundary: dbc
+  wall_friction: log_law  # the floor's turbulent shear stress (plugins/friction)
 integrator: {type: verlet, euler_every: 40}
 time_step: {type: variable, cfl: 0.2}
 end_time: 2.0

@@ -113,6 +113,11 @@ RUNS = [
         about=f"{scene} with alpha = {a:g} (the fronts' sensitivity)")
     for scene in FRONT_SCENES for a in FRONT_ALPHAS
 ] + [
+    # The fronts without the floor's turbulent friction (plugins/friction, log_law), which the scheme has.
+    Run(f"{scene}_no_friction", f"configs/{scene}.yaml", ["physics.wall_friction=none"],
+        about=f"{scene} without the wall friction (the fronts' sensitivity)")
+    for scene in FRONT_SCENES
+] + [
     Run(f"cruchaga_g{g}_a{a}", f"configs/cruchaga_g{g}.yaml", [f"physics.viscosity.alpha={a / 10:g}"],
         about=f"thesis tank 1, geometry {g}, alpha = {a / 10:g}")
     for g in (1, 2) for a in (2, 3)

@@ -166,6 +166,22 @@ def fronts(args, md):
             cells.append(f"{np.mean(e):+.1f}%, worst {np.max(np.abs(e)):.1f}%")
         alpha_rows.append(f"| {label} | " + " | ".join(cells) + " |")
 
+    # The same scenes without the scheme's wall friction: errors, and the worst with one delay
+    # fitted to both Martin & Moyce data sets of those runs, as above.
+    slip_data = [(f"{ds[0]}_no_friction",) + tuple(ds[1:]) for ds in cases.FRONT_DATA]
+    delay_slip = best_delay(args, [ds for ds in slip_data if ds[0].startswith("martin_moyce")])
+    friction_rows, slip_worst, slip_worst_d = [], {}, {}
+    for (run, refname, a, tscale, label, _), (run_s, *_rest) in zip(cases.FRONT_DATA, slip_data):
+        e1 = 100 * front_errors(args, run, refname, a, tscale)[1]["front_joined"]
+        e0 = 100 * front_errors(args, run_s, refname, a, tscale)[1]["front_joined"]
+        e0d = 100 * front_errors(args, run_s, refname, a, tscale, delay=delay_slip)[1]["front_joined"]
+        half = len(e0) // 2
+        slip_worst[label], slip_worst_d[label] = np.max(np.abs(e0)), np.max(np.abs(e0d))
+        friction_rows.append(f"| {label} | {np.mean(e1):+.1f}%, worst {np.max(np.abs(e1)):.1f}% | "
+                             f"{np.mean(e0):+.1f}%, worst {np.max(np.abs(e0)):.1f}% | "
+                             f"{np.mean(e0[:half]):+.1f}% and {np.mean(e0[half:]):+.1f}% | "
+                             f"{np.max(np.abs(e0d)):.1f}% |")
+
     square_dx, square_a = scene_dx(args, "martin_moyce_square"), 0.05715
 
     def nu_art(alpha):  # Monaghan's equivalent viscosity in 2D, the square scene: h = 1.3 dx, c0 = 20 sqrt(g a)
@@ -205,8 +221,28 @@ def fronts(args, md):
         f"{nu_art(0.3):.1e} m^2/s at 0.3 in the Martin & Moyce square scene (h = 1.3 dx, c0 = 20 sqrt(g a)), "
         "against water's 1e-6: a numerical friction that scales with h, not a model of the experiment's "
         "floor, so the recommended scheme keeps 0.02 and the fronts' target is reported missed rather than "
-        "met by choosing alpha. What the model leaves out and the experiments have: the no-slip floor's "
-        "boundary layer (below this resolution), the air, and the diaphragm's release.",
+        "met by choosing alpha; the floor's own friction is the wall function's (below).",
+        "",
+        "**The floor's friction.** The scheme has the turbulent shear stress of a smooth floor "
+        "(`physics.wall_friction: log_law`, docs/physics.md: the log law's rho u*^2 on every element of the "
+        "walls, with kappa = 0.41, B = 5.2 and water's nu, nothing fitted). The same scenes without it, a "
+        "floor that only the artificial viscosity brakes; the last column delays those runs by the one delay "
+        f"fitted to both Martin & Moyce data sets of them, {1000 * delay_slip:.1f} ms:",
+        "",
+        "| data set | scheme (mean, worst) | no wall friction (mean, worst) | no friction: mean over the "
+        "first and second half | no friction, delayed: worst |",
+        "|---|---|---|---|---|",
+    ] + friction_rows + [
+        "",
+        "The friction slows every front, most in the second half of each record, where the tongue is "
+        "longest and thinnest. It leaves the worst errors, early in the records where the release is: "
+        "without it the worst are "
+        + ", ".join(f"{slip_worst[label]:.1f}%" for label in slip_worst)
+        + ", delayed "
+        + ", ".join(f"{slip_worst_d[label]:.1f}%" for label in slip_worst_d)
+        + ". What the model still leaves out and the experiments have: the air, a boundary layer still "
+        "growing behind the tip (the law takes one in equilibrium with the flow above it), and the "
+        "diaphragm's release.",
         "",
     ]
     return results, delay
@@ -943,7 +979,7 @@ def resolution(args, md):
         + ("Refining does not bring it closer to the data (the worst error grows from "
            f"{rows[0][3]:.1f}% to {rows[-1][3]:.1f}%): the difference from the experiment is not a resolution "
            "error but the model's release at once against the experiment's plate, and the physics the model "
-           "leaves out (no-slip floor, air)." if rows[-1][3] >= rows[1][3] else
+           "leaves out (air, the boundary layer's growth)." if rows[-1][3] >= rows[1][3] else
            "Refining also brings it closer to the data."),
         "",
     ]
@@ -989,9 +1025,10 @@ def main():
         "(its README gives each file's source). Figures: data as markers, simulation as lines.",
         "",
         "**The recommended scheme** (configs/martin_moyce_*.yaml, koshizuka_oka.yaml, cruchaga_g*.yaml, "
-        "lobovsky_h300.yaml): Wendland kernel, h = 1.3 dx on a square lattice, Tait (gamma 7), "
+        "lobovsky_h300*.yaml, spheric_test2*.yaml): Wendland kernel, h = 1.3 dx on a square lattice, Tait (gamma 7), "
         "c0 = 20 sqrt(g H), continuity with Fourtakas density diffusion (delta 0.1), artificial viscosity "
-        "alpha = 0.02, dynamic boundary particles (two rows), Verlet with an Euler step every 40, CFL 0.2; "
+        "alpha = 0.02, dynamic boundary particles (two rows) with the log-law wall friction (plugins/friction), "
+        "Verlet with an Euler step every 40, CFL 0.2; "
         "no density filter. The same settings in every case; the thesis' tables run with the thesis' alpha. "
         "Recommended resolutions: the column width over 40 to 50 (Martin & Moyce a/40, Koshizuka & Oka "
         "L/50, Cruchaga 0.114 m/50) and H/150 for Lobovsky's impact pressures; the resolution study below "

@@ -70,8 +70,10 @@ struct State {
   // inner wall rows: dx/2 on a cubic lattice, dx/4 on a bcc one). Its direction is the wall normal into the fluid.
   std::size_t wall_surface_field = kNoField;
   // Wall friction (plugins/friction), only with one on: per wall particle, the drag
-  // coefficient k_i of its surface element (m^(D+1)/s; 0: none), from the last evaluation.
-  std::vector<double> wall_friction;
+  // coefficient k_i of its surface element (m^(D+1)/s; 0: none), the unit normal n_i into
+  // the fluid and n_i . (surface point), m, from the last evaluation.
+  std::vector<double> wall_friction, wall_friction_level;
+  VecArray<D> wall_friction_normal;
   bool has_wall_geometry() const { return wall_surface_field != kNoField; }
   Vec<D> wall_surface(std::size_t i) const {
     Vec<D> v;

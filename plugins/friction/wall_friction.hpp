@@ -68,10 +68,8 @@ inline double wall_function_crossing(double kappa, double b) {
 template <int D, class K>
 inline Vec<D> wall_friction_accel(const State<D>& s, const K& k, std::size_t a, std::size_t i, double r) {
   const double ki = s.wall_friction[i];
-  if (ki == 0.0) return Vec<D>::Zero();
-  const Vec<D> to_surface = s.wall_surface(i);
-  const Vec<D> n = to_surface.normalized();
-  if ((s.fluid.r[a] - (s.walls.r[i] + to_surface)).dot(n) <= 0.0) return Vec<D>::Zero();
+  const Vec<D> n = s.wall_friction_normal[i];
+  if (ki == 0.0 || n.dot(s.fluid.r[a]) <= s.wall_friction_level[i]) return Vec<D>::Zero();
   Vec<D> rel = s.fluid.v[a];
   if (s.has_wall_motion()) rel -= s.wall_motion(i);
   rel -= rel.dot(n) * n;
@@ -115,16 +113,22 @@ class LogLawWallFriction final : public WallFriction<D> {
     const ParticleSet<D>& f = s.fluid;
     const ParticleSet<D>& w = s.walls;
     s.wall_friction.assign(w.size(), 0.0);
-    // With a periodic halo the fluid's copies are binned in fluid_all_cells, whose order
-    // maps a sorted position to a particle; without one the set is in cell order.
+    s.wall_friction_level.resize(w.size());
+    s.wall_friction_normal.resize(w.size());
+    // Dynamic boundary particles keep each binned wall's fluid within support + skin
+    // (wall_fluid; walls past its queries lie outside the grid, with no fluid in reach);
+    // other wall models search the grid. With a periodic halo the fluid's copies are binned
+    // in fluid_all_cells, whose order maps a sorted position to a particle.
+    const bool listed = !s.wall_fluid.offset.empty();
     const bool mapped = s.fluid_halo.copies() > 0;
     const auto& cells = mapped ? s.fluid_all_cells : s.fluid_cells;
     const std::uint32_t* order = mapped ? s.fluid_all_cells.order.data() : nullptr;
-    const auto n = static_cast<long>(s.walls_owned());
+    const auto n = static_cast<long>(listed ? s.wall_fluid.offset.size() - 1 : s.walls_owned());
     const bool moving = s.has_wall_motion();
 #pragma omp parallel for schedule(dynamic, 64)
     for (long i = 0; i < n; ++i) {
       const auto ui = static_cast<std::size_t>(i);
+      if (listed && s.wall_fluid.begin(ui) == s.wall_fluid.end(ui)) continue;
       const Vec<D> to_surface = s.wall_surface(ui);
       const double depth = to_surface.norm();
       if (!(depth > 0.0) || depth >= row_) continue;  // not an element of the surface
@@ -132,26 +136,39 @@ class LogLawWallFriction final : public WallFriction<D> {
       const Vec<D> ri = w.r[ui], surface = ri + to_surface;
       double sum_w = 0, sum_y = 0;
       Vec<D> sum_v = Vec<D>::Zero();
-      for (const auto& range : s.grid.ranges(ri, cells))
-        for (std::uint32_t q = range.begin; q < range.end; ++q) {
-          const std::uint32_t b = mapped ? order[q] : q;
-          const double r2 = (f.r[b] - ri).squaredNorm();
-          const double y = (f.r[b] - surface).dot(normal);
-          if (r2 >= k.support2 || y <= 0.0) continue;
-          const double wb = f.m[b] / f.rho[b] * k.w(std::sqrt(r2));
-          sum_w += wb;
-          sum_y += wb * y;
-          sum_v += wb * f.v[b];
-        }
+      auto sample = [&](std::uint32_t b) {
+        const double r2 = (f.r[b] - ri).squaredNorm();
+        const double y = (f.r[b] - surface).dot(normal);
+        if (r2 >= k.support2 || y <= 0.0) return;
+        const double wb = f.m[b] / f.rho[b] * k.w(std::sqrt(r2));
+        sum_w += wb;
+        sum_y += wb * y;
+        sum_v += wb * f.v[b];
+      };
+      if (listed)
+        for (std::uint32_t q = s.wall_fluid.begin(ui), e = s.wall_fluid.end(ui); q < e; ++q)
+          sample(s.wall_fluid.at(ui, q));
+      else
+        for (const auto& range : s.grid.ranges(ri, cells))
+          for (std::uint32_t q = range.begin; q < range.end; ++q) sample(mapped ? order[q] : q);
       if (!(sum_w > 0.0)) continue;
       Vec<D> rel = sum_v / sum_w;
       if (moving) rel -= s.wall_motion(ui);
       rel -= rel.dot(normal) * normal;
       const double U = rel.norm();
       const double u_star = friction_velocity(U, sum_y / sum_w, nu_, kappa_, b_, y_plus_c_);
-      if (u_star > 0.0) s.wall_friction[ui] = area_ * u_star * u_star / (U * sum_w);
+      if (!(u_star > 0.0)) continue;
+      s.wall_friction[ui] = area_ * u_star * u_star / (U * sum_w);
+      s.wall_friction_normal[ui] = normal;
+      s.wall_friction_level[ui] = normal.dot(surface);
     }
-    fill_wall_halo(s.wall_friction, s);  // a periodic image's element drags like its source
+    // A periodic image's element drags like its source, across the surface shifted with it.
+    fill_wall_halo(s.wall_friction, s);
+    fill_wall_halo(s.wall_friction_normal, s);
+    const std::size_t owned = s.walls_owned();
+    for (std::size_t c = 0; c < s.wall_halo.copies(); ++c)
+      s.wall_friction_level[owned + c] =
+          s.wall_friction_level[s.wall_halo.source[c]] + s.wall_friction_normal[owned + c].dot(s.wall_halo.shift[c]);
   }
 
   // Pass 2: each fluid particle's drag from the elements within its support.
