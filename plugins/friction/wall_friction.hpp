@@ -68,8 +68,9 @@ inline double wall_function_crossing(double kappa, double b) {
 template <int D, class K>
 inline Vec<D> wall_friction_accel(const State<D>& s, const K& k, std::size_t a, std::size_t i, double r) {
   const double ki = s.wall_friction[i];
+  if (ki == 0.0) return Vec<D>::Zero();  // no element, or no fluid in front of it: no normal either
   const Vec<D> n = s.wall_friction_normal[i];
-  if (ki == 0.0 || n.dot(s.fluid.r[a]) <= s.wall_friction_level[i]) return Vec<D>::Zero();
+  if (n.dot(s.fluid.r[a]) <= s.wall_friction_level[i]) return Vec<D>::Zero();
   Vec<D> rel = s.fluid.v[a];
   if (s.has_wall_motion()) rel -= s.wall_motion(i);
   rel -= rel.dot(n) * n;
