@@ -134,17 +134,18 @@ struct State {
 
 // Copies a per-fluid-particle quantity (a scratch array indexed like s.fluid) of the own
 // particles onto their halo copies, for the passes that read it of neighbours.
+// fill_wall_halo: the same for a per-wall-particle quantity (indexed like s.walls).
+template <class T, int D>
+void fill_halo(std::vector<T>& field, const Halo<D>& halo, std::size_t owned) {
+  for (std::size_t k = 0; k < halo.copies(); ++k) field[owned + k] = field[halo.source[k]];
+}
 template <class T, int D>
 void fill_fluid_halo(std::vector<T>& field, const State<D>& s) {
-  const std::size_t owned = s.fluid_owned();
-  for (std::size_t k = 0; k < s.fluid_halo.copies(); ++k) field[owned + k] = field[s.fluid_halo.source[k]];
+  fill_halo(field, s.fluid_halo, s.fluid_owned());
 }
-
-// The same for a per-wall-particle quantity (indexed like s.walls) and the walls' halo.
 template <class T, int D>
 void fill_wall_halo(std::vector<T>& field, const State<D>& s) {
-  const std::size_t owned = s.walls_owned();
-  for (std::size_t k = 0; k < s.wall_halo.copies(); ++k) field[owned + k] = field[s.wall_halo.source[k]];
+  fill_halo(field, s.wall_halo, s.walls_owned());
 }
 
 // sum_b weight(b) W_ab over the neighbours b (in `set`) that `list` holds for particle i
