@@ -58,7 +58,7 @@ physics:
   density_diffusion: {type: fourtakas, delta: 0.1}
   boundary: dbc
   wall_friction: log_law  # the floor's turbulent shear stress (plugins/friction)
-integrator: {type: verlet, euler_every: 40}
+integrator: {type: verlet, euler_every: 20}  # with delta 0.1, 40 is the last that held (sweeps/diffusion_stability.yaml)
 time_step: {type: variable, cfl: 0.2}
 end_time: 2.0
 output:

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include <doctest/doctest.h>
 
@@ -77,6 +78,25 @@ TEST_CASE("a time step 20 times too large: cause density_bound; the stable one c
   CHECK(contains(message, "health.max_density_deviation = 0.3"));
   CHECK(contains(message, "in particle"));
   CHECK(outcome(load_scene(kStill, {"end_time=0.1"})) == "completed");
+}
+
+TEST_CASE("Verlet with more density diffusion than its Euler steps hold: density_bound, and the message says so") {
+  // Koshizuka & Oka's column on the recommended scheme with Fourtakas' delta = 0.2: Verlet's
+  // leapfrog step amplifies the diffusion between Euler steps taken every 40 steps (the
+  // run fails within 0.003 s), not every 10 (configs/sweeps/diffusion_stability.yaml).
+  const std::string ko = std::string(SPH_SOURCE_DIR) + "/configs/koshizuka_oka.yaml";
+  const std::vector<std::string> base = {"end_time=0.01", "output.frames=false", "physics.density_diffusion.delta=0.2"};
+  auto with = [&](const std::string& set) {
+    std::vector<std::string> s = base;
+    s.push_back(set);
+    return load_scene(ko, s);
+  };
+  std::string message;
+  CHECK(outcome(with("integrator.euler_every=40"), message) == "density_bound");
+  CHECK(contains(message, "with verlet"));
+  CHECK(contains(message, "integrator.euler_every (it is 40)"));
+  CHECK(outcome(with("integrator.euler_every=10")) == "completed");
+  CHECK(outcome(with("integrator={type: symplectic}")) == "completed");
 }
 
 TEST_CASE("fluid thrown out of the domain faster than max_lost_per_step allows: cause out_of_domain") {

@@ -6,9 +6,12 @@
 //   of the fluid the floor's elements sample (computed here by brute force over the
 //   particles), and against its motion; a layer at rest has none;
 // - over 0.1 s the friction only removes momentum and kinetic energy, no faster than
-//   the starting rate.
+//   the starting rate;
+// - with the thermal energy equation, the kinetic energy the friction takes becomes the
+//   particles' internal energy: kinetic plus thermal energy changes as without friction.
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include <doctest/doctest.h>
 
@@ -147,4 +150,51 @@ TEST_CASE("friction only takes momentum and energy from the layer, no faster tha
           "; kinetic energy lost: ", e_gap, " J/m");
   CHECK(lost > 0.5 * -0.1 * rate);
   CHECK(lost < 1.01 * -0.1 * rate);
+}
+
+namespace {
+
+double thermal(const Simulation<2>& sim) {
+  const auto& s = sim.state();
+  double e = 0;
+  for (std::size_t i = 0; i < s.fluid_owned(); ++i) e += s.fluid.m[i] * s.fluid.extra[s.e_field][i];
+  return e;
+}
+
+// d/dt of the fluid's kinetic and of its thermal energy, W per m of width.
+std::pair<double, double> energy_rates(Simulation<2>& sim) {
+  sim.evaluate_derivatives();
+  const auto& s = sim.state();
+  double dk = 0, de = 0;
+  for (std::size_t i = 0; i < s.fluid_owned(); ++i) {
+    dk += s.fluid.m[i] * s.fluid.v[i].dot(s.fluid.dvdt[i]);
+    de += s.fluid.m[i] * s.fluid.extra[s.dedt_field][i];
+  }
+  return {dk, de};
+}
+
+}  // namespace
+
+TEST_CASE("with the thermal energy equation the friction's work becomes heat") {
+  const Scene plain = load_scene_text(channel(1.0), "channel.yaml", {"physics.energy=thermal"});
+  const Scene rough =
+      load_scene_text(channel(1.0), "channel.yaml", {"physics.energy=thermal", "physics.wall_friction=log_law"});
+  Simulation<2> a(plain), b(rough);
+  const auto [dk_a, de_a] = energy_rates(a);
+  const auto [dk_b, de_b] = energy_rates(b);
+  const double work = dk_b - dk_a;  // the friction's power on the fluid, < 0
+  MESSAGE("friction's power ", work, " W/m, heating ", de_b - de_a, " W/m");
+  CHECK(work < 0.0);
+  CHECK(de_b - de_a == doctest::Approx(-work).epsilon(1e-9));
+
+  // Over 0.1 s: the kinetic energy the friction takes is found as heat.
+  const double k0 = kinetic(a.state().fluid), e0 = thermal(a);
+  a.run_until(0.1);
+  b.run_until(0.1);
+  const double lost = kinetic(a.state().fluid) - kinetic(b.state().fluid);
+  const double heat = thermal(b) - thermal(a);
+  MESSAGE("kinetic energy lost to friction in 0.1 s: ", lost, " J/m, heat gained: ", heat, " J/m (start: kinetic ", k0,
+          ", thermal ", e0, ")");
+  CHECK(lost > 0.0);
+  CHECK(heat == doctest::Approx(lost).epsilon(0.01));
 }

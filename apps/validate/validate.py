@@ -574,6 +574,7 @@ def spheric(args, md):
     for v, _, _ in cases.SPHERIC_2D_VARIANTS:
         sv = series(args, f"spheric_test2_2d_{v}")
         var[v] = [first_time(sv["t"], sv[f"h_{n}"], SPHERIC_WET) for n in ("H3", "H2")]
+        var[v].append(first_peak(sv["t"], moving_average(sv["t"], np.nan_to_num(sv["p_P1"]), SPHERIC_FILTER))[0])
     res_rows, res = [], []
     for dx2 in cases.SPHERIC_2D_DX:
         name2 = f"spheric_test2_2d_dx{dx2 * 1000:g}mm"
@@ -644,9 +645,15 @@ def spheric(args, md):
         "|---|---|---|---|---|---|---|---|",
     ] + res_rows + [
         "",
-        "The same section at dx = 10 mm with one change each, arrivals at H3 and H2: "
-        + "; ".join(f"{label} {var[v][0]:.3f} and {var[v][1]:.3f} s" for v, _, label in cases.SPHERIC_2D_VARIANTS)
-        + f" (the scene's {base10[1][0]:.3f} and {base10[1][1]:.3f} s).",
+        "The same section at dx = 10 mm with one change each, arrivals at H3 and H2 and P1's first peak: "
+        + "; ".join(f"{label} {var[v][0]:.3f} and {var[v][1]:.3f} s, {var[v][2]:.0f} Pa"
+                    for v, _, label in cases.SPHERIC_2D_VARIANTS)
+        + f" (the scene's {base10[1][0]:.3f} and {base10[1][1]:.3f} s, {base10[2]:.0f} Pa). At this resolution the "
+        f"first peak is not a settled number: every change of the scheme moves it by "
+        f"{100 * min(abs(var[v][2] - base10[2]) for v, _, _ in cases.SPHERIC_2D_VARIANTS) / base10[2]:.0f} to "
+        f"{100 * max(abs(var[v][2] - base10[2]) for v, _, _ in cases.SPHERIC_2D_VARIANTS) / base10[2]:.0f}%, "
+        f"against {100 * abs(res[-1][2] - base10[2]) / base10[2]:.0f}% from dx = {base10[0] * 1000:g} to "
+        f"{res[-1][0] * 1000:g} mm.",
         "",
         f"What it says. The arrivals at H3 do not move with resolution: from dx = {res[0][0] * 1000:g} to "
         f"{res[-1][0] * 1000:g} mm the 2D section reaches H3 at {res[0][1][0]:.3f} and {res[-1][1][0]:.3f} s, "
@@ -1028,7 +1035,7 @@ def main():
         "lobovsky_h300*.yaml, spheric_test2*.yaml): Wendland kernel, h = 1.3 dx on a square lattice, Tait (gamma 7), "
         "c0 = 20 sqrt(g H), continuity with Fourtakas density diffusion (delta 0.1), artificial viscosity "
         "alpha = 0.02, dynamic boundary particles (two rows) with the log-law wall friction (plugins/friction), "
-        "Verlet with an Euler step every 40, CFL 0.2; "
+        "Verlet with an Euler step every 20 (with delta = 0.1, every 60 fails and 40 is the last that held: docs/sweeps.md), CFL 0.2; "
         "no density filter. The same settings in every case; the thesis' tables run with the thesis' alpha. "
         "Recommended resolutions: the column width over 40 to 50 (Martin & Moyce a/40, Koshizuka & Oka "
         "L/50, Cruchaga 0.114 m/50) and H/150 for Lobovsky's impact pressures; the resolution study below "

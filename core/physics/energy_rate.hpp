@@ -5,7 +5,8 @@
 // over fluid and wall neighbours, plus the heating of the laminar and SPS viscous terms
 // (which have no Pi_ab): in all, -1/2 sum_b a_ab . v_ab with a_ab the pair's pressure and
 // viscous acceleration of a, so that with the momentum equation the total
-// sum_a m_a (v_a^2 / 2 + e_a) is conserved pair by pair (walls aside).
+// sum_a m_a (v_a^2 / 2 + e_a) is conserved pair by pair (walls aside). The wall friction
+// (plugins/friction) runs after this pass and adds the heat of its drag.
 #include <cmath>
 #include <variant>
 

@@ -117,6 +117,9 @@ class Integrator {
   // checkpoint has a fresh one.
   virtual void step(State<D>& s, double dt, Stepper<D>& stepper) = 0;
   virtual int rhs_per_step() const = 0;
+  // What the health checks add to a blow-up's diagnosis (density bound, NaN) where the
+  // integrator itself may be the cause: "; ..." or empty.
+  virtual std::string failure_hint() const { return {}; }
 };
 
 struct TimeStepChoice {

@@ -147,7 +147,8 @@ Simulation<D>::Simulation(const Scene& scene) : scene_(scene) {
         throw SceneError(
             {SceneIssue{scene.file, 0, 0, fmt::format("geometry.solids[{}].shape", k),
                         "the wall model or wall friction reads the wall surface (normals, distances), which particles "
-                        "from a file do not give: use a box, plane or cylinder, or boundary: dbc"}});
+                        "from a file do not give: use a box, plane or cylinder, or boundary: dbc with "
+                        "wall_friction: none"}});
     // The tank's wall surface lies half a row spacing inside its inner wall rows (rows are
     // dx apart on a cubic lattice, dx/2 on a bcc one): where the walls' own volume ends;
     // a solid's, half a row outside its particles.
@@ -345,8 +346,8 @@ void Simulation<D>::rhs(State<D>& s) {
   compute_rhs<D>(s, model_.kernel, model_.viscosity, model_.diffusion, model_.tensile, model_.xsph,
                  model_.boundary->walls_evolve_density(s), model_.correction, model_.riemann);
   model_.boundary->add_wall_forces(s);
-  model_.friction->add_forces(s, model_.kernel);
   if (s.thermal()) compute_energy_rate<D>(s, model_.kernel, model_.viscosity);
+  model_.friction->add_forces(s, model_.kernel);  // after the energy rate: adds its heat to it
 }
 
 template <int D>
@@ -705,16 +706,16 @@ void Simulation<D>::check_health() const {
   };
   if (first_nan < n)
     throw RuntimeFailure("nan", fmt::format("NaN or Inf in {}: the step before it blew up; a smaller time step "
-                                            "(time_step.cfl) or more viscosity usually cures it",
-                                            where(first_nan)));
+                                            "(time_step.cfl) or more viscosity usually cures it{}",
+                                            where(first_nan), model_.integrator->failure_hint()));
   if (first_dense < n) {
     const double rho = f.rho[static_cast<std::size_t>(first_dense)];
     throw RuntimeFailure(
         "density_bound",
         fmt::format("density {:.6g} kg/m^3 (|rho/rho0 - 1| = {:.3g} > health.max_density_deviation = {}) in {}: "
                     "the fluid is far from incompressible; raise c0 (fluid.c0_coefficient), add a density "
-                    "filter or diffusion, or lower time_step.cfl",
-                    rho, std::abs(rho * inv_rho0 - 1.0), bound, where(first_dense)));
+                    "filter or diffusion, or lower time_step.cfl{}",
+                    rho, std::abs(rho * inv_rho0 - 1.0), bound, where(first_dense), model_.integrator->failure_hint()));
   }
 }
 

@@ -41,6 +41,20 @@ struct State {
   typename CellGrid<D>::Index fluid_all_cells, wall_all_cells;
   std::size_t fluid_owned() const { return fluid.size() - fluid_halo.copies(); }
   std::size_t walls_owned() const { return walls.size() - wall_halo.copies(); }
+  // Calls visit(b) for every fluid particle b (own or halo copy) binned in the grid's cells
+  // around x (the grid's point query: within support + skin), for the point queries of a
+  // step (mDBC's ghost nodes, the wall friction's samples without wall lists).
+  template <class Visit>
+  void for_fluid_near(const Vec<D>& x, Visit&& visit) const {
+    if (fluid_halo.copies() > 0) {
+      const std::uint32_t* order = fluid_all_cells.order.data();
+      for (const auto& range : grid.ranges(x, fluid_all_cells))
+        for (std::uint32_t q = range.begin; q < range.end; ++q) visit(order[q]);
+    } else {
+      for (const auto& range : grid.ranges(x, fluid_cells))
+        for (std::uint32_t q = range.begin; q < range.end; ++q) visit(q);
+    }
+  }
 
   // Thermal energy (4.7), only with `energy: thermal`: indices into fluid.extra of the
   // specific internal energy e (J/kg) and its rate (W/kg), and into walls.extra of the

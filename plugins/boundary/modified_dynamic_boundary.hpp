@@ -40,11 +40,6 @@ class ModifiedDynamicBoundary final : public BoundaryModel<D> {
     using Vec1 = Eigen::Matrix<double, D + 1, 1>;
     const ParticleSet<D>& f = s.fluid;
     ParticleSet<D>& w = s.walls;
-    // With a periodic halo the fluid's copies are binned in fluid_all_cells, whose order
-    // maps a sorted position to a particle; without one the set is in cell order.
-    const bool mapped = s.fluid_halo.copies() > 0;
-    const auto& cells = mapped ? s.fluid_all_cells : s.fluid_cells;
-    const std::uint32_t* order = mapped ? s.fluid_all_cells.order.data() : nullptr;
     const auto n = static_cast<long>(s.walls_owned());
     const double rho0 = s.rho0;
     const bool moving = s.has_wall_motion();
@@ -56,26 +51,24 @@ class ModifiedDynamicBoundary final : public BoundaryModel<D> {
       Mat1 m = Mat1::Zero();
       Vec1 rhs = Vec1::Zero();
       Vec<D> vg = Vec<D>::Zero();  // sum_b V_b v_b W_gb
-      for (const auto& range : s.grid.ranges(g, cells))
-        for (std::uint32_t q = range.begin; q < range.end; ++q) {
-          const std::uint32_t b = mapped ? order[q] : q;
-          const Vec<D> rbg = f.r[b] - g;
-          const double r2 = rbg.squaredNorm();
-          if (r2 >= k.support2) continue;
-          const double r = std::sqrt(r2);
-          const double wgt = k.w(r);
-          const Vec<D> grad = -k.grad_factor(r) * rbg;  // grad_g W_gb = F (g - r_b)
-          const double vol = f.m[b] / f.rho[b];
-          Vec1 row;
-          row[0] = wgt;
-          row.template tail<D>() = grad;
-          Vec1 col;
-          col[0] = 1.0;
-          col.template tail<D>() = rbg;
-          m.noalias() += vol * row * col.transpose();
-          rhs += f.m[b] * row;
-          if (no_slip_) vg += (vol * wgt) * f.v[b];
-        }
+      s.for_fluid_near(g, [&](std::uint32_t b) {
+        const Vec<D> rbg = f.r[b] - g;
+        const double r2 = rbg.squaredNorm();
+        if (r2 >= k.support2) return;
+        const double r = std::sqrt(r2);
+        const double wgt = k.w(r);
+        const Vec<D> grad = -k.grad_factor(r) * rbg;  // grad_g W_gb = F (g - r_b)
+        const double vol = f.m[b] / f.rho[b];
+        Vec1 row;
+        row[0] = wgt;
+        row.template tail<D>() = grad;
+        Vec1 col;
+        col[0] = 1.0;
+        col.template tail<D>() = rbg;
+        m.noalias() += vol * row * col.transpose();
+        rhs += f.m[b] * row;
+        if (no_slip_) vg += (vol * wgt) * f.v[b];
+      });
       double rho = rho0;
       if (m(0, 0) > 0) {
         if (std::abs(m.determinant()) >= min_det_) {

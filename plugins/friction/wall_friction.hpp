@@ -24,7 +24,8 @@
 // sampled mean, is then rho A_i u*_i^2 = tau_i A_i: the wall function's stress, spread over
 // the fluid the element sees with its kernel weights, whatever the gap between the fluid
 // and the wall. The drag is along each particle's own relative velocity: it only ever
-// removes energy. Both passes are gathers (the same bits on any thread count).
+// removes kinetic energy, which with `energy: thermal` goes into the particles' internal
+// energy. Both passes are gathers (the same bits on any thread count).
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -118,12 +119,8 @@ class LogLawWallFriction final : public WallFriction<D> {
     s.wall_friction_normal.resize(w.size());
     // Dynamic boundary particles keep each binned wall's fluid within support + skin
     // (wall_fluid; walls past its queries lie outside the grid, with no fluid in reach);
-    // other wall models search the grid. With a periodic halo the fluid's copies are binned
-    // in fluid_all_cells, whose order maps a sorted position to a particle.
+    // other wall models search the grid.
     const bool listed = !s.wall_fluid.offset.empty();
-    const bool mapped = s.fluid_halo.copies() > 0;
-    const auto& cells = mapped ? s.fluid_all_cells : s.fluid_cells;
-    const std::uint32_t* order = mapped ? s.fluid_all_cells.order.data() : nullptr;
     const auto n = static_cast<long>(listed ? s.wall_fluid.offset.size() - 1 : s.walls_owned());
     const bool moving = s.has_wall_motion();
 #pragma omp parallel for schedule(dynamic, 64)
@@ -150,8 +147,7 @@ class LogLawWallFriction final : public WallFriction<D> {
         for (std::uint32_t q = s.wall_fluid.begin(ui), e = s.wall_fluid.end(ui); q < e; ++q)
           sample(s.wall_fluid.at(ui, q));
       else
-        for (const auto& range : s.grid.ranges(ri, cells))
-          for (std::uint32_t q = range.begin; q < range.end; ++q) sample(mapped ? order[q] : q);
+        s.for_fluid_near(ri, sample);
       if (!(sum_w > 0.0)) continue;
       Vec<D> rel = sum_v / sum_w;
       if (moving) rel -= s.wall_motion(ui);
@@ -178,23 +174,32 @@ class LogLawWallFriction final : public WallFriction<D> {
     // Walls in the pair loops (dbc, mdbc) or repulsive walls: the other list holds none.
     const NeighbourList& list = s.fluid_walls.offset.empty() ? s.fluid_repulsive : s.fluid_walls;
     const auto n = static_cast<long>(s.fluid_owned());
+    // With the thermal energy equation the work the drag takes from the fluid's motion
+    // relative to the wall is its heat: de_a/dt += -sum_i acc_ai . (v_a - v_wall,i), >= 0,
+    // so that kinetic plus thermal energy keeps the balance the pair terms give it.
+    double* dedt = s.thermal() ? s.fluid.extra[s.dedt_field].data() : nullptr;
+    const bool moving = s.has_wall_motion();
     double max_acc2 = s.max_accel * s.max_accel;
 #pragma omp parallel for schedule(static) reduction(max : max_acc2)
     for (long a = 0; a < n; ++a) {
       const auto ua = static_cast<std::size_t>(a);
-      const Vec<D> ra = s.fluid.r[ua];
+      const Vec<D> ra = s.fluid.r[ua], va = s.fluid.v[ua];
       Vec<D> acc = Vec<D>::Zero();
+      double heat = 0;
       bool any = false;
       for (std::uint32_t q = list.begin(ua), e = list.end(ua); q < e; ++q) {
         const std::uint32_t i = list.at(ua, q);
         if (s.wall_friction[i] == 0.0) continue;
         const double r2 = (ra - s.walls.r[i]).squaredNorm();
         if (r2 >= k.support2) continue;
-        acc += wall_friction_accel<D>(s, k, ua, i, std::sqrt(r2));
+        const Vec<D> acc_i = wall_friction_accel<D>(s, k, ua, i, std::sqrt(r2));
+        acc += acc_i;
+        if (dedt) heat -= acc_i.dot(moving ? Vec<D>(va - s.wall_motion(i)) : va);
         any = true;
       }
       if (!any) continue;
       s.fluid.dvdt[ua] += acc;
+      if (dedt) dedt[ua] += heat;
       max_acc2 = std::max(max_acc2, s.fluid.dvdt[ua].squaredNorm());
     }
     s.max_accel = std::sqrt(max_acc2);

@@ -19,6 +19,14 @@ class Verlet final : public Integrator<D> {
  public:
   explicit Verlet(long euler_every) : euler_every_(euler_every) {}
   int rhs_per_step() const override { return 1; }
+  // The leapfrog step does not damp a diffusive term: between Euler steps the mode that
+  // flips sign every step grows at the rate the term should damp it (configs/sweeps/
+  // diffusion_stability.yaml: Fourtakas' delta = 0.15 fails within 0.006 s at 40).
+  std::string failure_hint() const override {
+    return "; with verlet, diffusive terms (density diffusion, viscosity) grow between its Euler steps where "
+           "they should damp: a smaller integrator.euler_every (it is " +
+           std::to_string(euler_every_) + ") or integrator: symplectic";
+  }
 
   void step(State<D>& s, double dt, Stepper<D>& stepper) override {
     ParticleSet<D>& f = s.fluid;
