@@ -339,6 +339,19 @@ def moving_average(t, p, window):
     return out
 
 
+def falls_with_resolution(studies):
+    """How the first contact's unfiltered maximum and averaged peak go from the coarsest to the
+    finest study (studies in order of falling dx): a phrase, true to the numbers."""
+    def trend(key):
+        v = [x[key] for x in studies]
+        if all(b < a for a, b in zip(v, v[1:])):
+            return "falls at every refinement"
+        if v[-1] == min(v):
+            return "is lowest at the finest resolution, though not falling at every refinement"
+        return "does not fall with refinement"
+    return f"the unfiltered maximum {trend('raw_peak')}, the averaged peak {trend('peak_p')}"
+
+
 def front_arrival(t, front, x):
     """First time the front reaches x (NaN if it never does)."""
     reached = np.nonzero(np.nan_to_num(front, nan=-1.0) >= x)[0]
@@ -838,7 +851,7 @@ def lobovsky(args, md):
         "1 ms average: its unfiltered maximum is "
         + ", ".join(f"{x['raw_peak']:.1f}" for x in studies) + " rho g H at "
         + ", ".join(f"H/{H / x['dx']:.0f}" for x in studies) + ", and the averaged peak "
-        + ", ".join(f"{x['peak_p']:.2f}" for x in studies) + ": both fall as the particles get finer. The contact's tensile "
+        + ", ".join(f"{x['peak_p']:.2f}" for x in studies) + ": " + falls_with_resolution(studies) + ". The contact's tensile "
         "rebound stays at every resolution (the averaged signal's lowest value, "
         + ", ".join(f"{x['low']:.1f}" for x in studies) + " rho g H, a swing that a real sensor under an "
         "air cushion does not show); its size varies with how the tongue's first particles meet the wall. "
