@@ -95,8 +95,13 @@ SPHERIC_2D_VARIANTS = [
               "{name: gate, shape: box, min: [1.985, 0.005], max: [1.995, 0.6], "
               "motion: {type: translate, velocity: [0, 1.5], stop: 0.5}}]"], "a gate lifted at 1.5 m/s"),
 ]
+# The wall model against the reservoir's drain (H4): the 3D case and the 2D section at its
+# dx = 0.02 m to 2 s with mDBC walls, whose fluid stands dx/2 off a wall where DBC's stands
+# further off it in the flow.
+SPHERIC_MDBC_RUNS = ["spheric_test2_mdbc", "spheric_test2_2d_dx20mm_mdbc"]
 SPHERIC_RUNS = (["spheric_test2"] + [f"spheric_test2_2d_dx{dx * 1000:g}mm" for dx in SPHERIC_2D_DX]
-                + [f"spheric_test2_2d_{v}" for v, _, _ in SPHERIC_2D_VARIANTS])  # --section spheric
+                + [f"spheric_test2_2d_{v}" for v, _, _ in SPHERIC_2D_VARIANTS]
+                + SPHERIC_MDBC_RUNS)  # --section spheric
 
 RUNS = [
     Run("martin_moyce_2to1", "configs/martin_moyce_2to1.yaml", about="M&M 2:1, a/dx = 40"),
@@ -116,6 +121,12 @@ RUNS = [
     # The fronts without the floor's turbulent friction (plugins/friction, log_law), which the scheme has.
     Run(f"{scene}_no_friction", f"configs/{scene}.yaml", ["physics.wall_friction=none"],
         about=f"{scene} without the wall friction (the fronts' sensitivity)")
+    for scene in FRONT_SCENES
+] + [
+    # The fronts over mDBC's floor instead of DBC's, whose gap grows under moving water
+    # (docs/validation.md, SPHERIC test 2).
+    Run(f"{scene}_mdbc", f"configs/{scene}.yaml", ["physics.boundary=mdbc"],
+        about=f"{scene} with mDBC walls (the fronts' sensitivity)")
     for scene in FRONT_SCENES
 ] + [
     Run(f"cruchaga_g{g}_a{a}", f"configs/cruchaga_g{g}.yaml", [f"physics.viscosity.alpha={a / 10:g}"],
@@ -138,6 +149,10 @@ RUNS = [
         about="Lobovsky H = 300 mm, gate lifted at 0.75 m/s"),
     # SPHERIC test 2, the 3D dam break against a box (issue 10), at the scene's dx = 0.02 m.
     Run("spheric_test2", "configs/spheric_test2.yaml", about="SPHERIC test 2 (3D), dx = 0.02 m"),
+    Run("spheric_test2_mdbc", "configs/spheric_test2.yaml", ["physics.boundary=mdbc"],
+        about="SPHERIC test 2 (3D), dx = 0.02 m, mDBC walls"),
+    Run("spheric_test2_2d_dx20mm_mdbc", "configs/spheric_test2_2d.yaml", spheric_2d_sets(0.02) + ["physics.boundary=mdbc"],
+        about="SPHERIC test 2's section (2D), dx = 20 mm, mDBC walls"),
 ] + [
     Run(f"spheric_test2_2d_dx{dx * 1000:g}mm", "configs/spheric_test2_2d.yaml", spheric_2d_sets(dx),
         about=f"SPHERIC test 2's centre-line section (2D), dx = {dx * 1000:g} mm")

@@ -27,7 +27,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import cases  # noqa: E402
 from cases import G  # noqa: E402
-from sphio import frame_near, read_csv, read_rows, read_summary, read_vtu  # noqa: E402
+from sphio import frame_near, frames, read_csv, read_rows, read_summary, read_vtu  # noqa: E402
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 
@@ -182,6 +182,13 @@ def fronts(args, md):
                              f"{np.mean(e0[:half]):+.1f}% and {np.mean(e0[half:]):+.1f}% | "
                              f"{np.max(np.abs(e0d)):.1f}% |")
 
+    mdbc_fronts, mdbc_moves = [], []  # moves: (mean, worst) against the scheme's, in points
+    for run, refname, a, tscale, label, _ in cases.FRONT_DATA:
+        e = 100 * front_errors(args, f"{run}_mdbc", refname, a, tscale)[1]["front_joined"]
+        e1 = 100 * front_errors(args, run, refname, a, tscale)[1]["front_joined"]
+        mdbc_fronts.append(f"{label} {np.mean(e):+.1f}%, worst {np.max(np.abs(e)):.1f}%")
+        mdbc_moves.append((np.mean(e) - np.mean(e1), np.max(np.abs(e)) - np.max(np.abs(e1))))
+
     square_dx, square_a = scene_dx(args, "martin_moyce_square"), 0.05715
 
     def nu_art(alpha):  # Monaghan's equivalent viscosity in 2D, the square scene: h = 1.3 dx, c0 = 20 sqrt(g a)
@@ -243,6 +250,12 @@ def fronts(args, md):
         + ". What the model still leaves out and the experiments have: the air, a boundary layer still "
         "growing behind the tip (the law takes one in equilibrium with the flow above it), and the "
         "diaphragm's release.",
+        "",
+        "**The floor's wall model.** The same scenes with mDBC walls instead of DBC's (the scheme otherwise; "
+        "mDBC closes the gap that grows under DBC's floor where water arrives moving, SPHERIC test 2 below), "
+        "mean and worst error: " + "; ".join(mdbc_fronts) + f". Against DBC's floor the means move by "
+        f"{min(m for m, _ in mdbc_moves):+.1f} to {max(m for m, _ in mdbc_moves):+.1f} points and the worst errors "
+        f"by {min(w for _, w in mdbc_moves):+.1f} to {max(w for _, w in mdbc_moves):+.1f}.",
         "",
     ]
     return results, delay
@@ -523,6 +536,69 @@ def spheric_picture(args, run, t, box):
     return savefig(fig, args, f"spheric_t{t:.1f}.png".replace(".", "_", 1))
 
 
+def spheric_mdbc(args, d, early, arrivals, h4_dbc):
+    """The paragraph on the 3D case (and the 2D section at its dx) with mDBC walls: the
+    reservoir's drain (H4), the arrivals, the first impact, and what the gauge at H1 reads."""
+    run, run2 = cases.SPHERIC_MDBC_RUNS
+    s, sm = series(args, run), summary(args, run)
+    arr = {n: first_time(s["t"], s[f"h_{n}"], SPHERIC_WET) for n in ("H1", "H2", "H3")}
+    err = (np.interp(d["t_s"][early], s["t"], s["h_H4"]) - d["H4_m"][early]) / d["H4_m"][early]
+    s2 = series(args, run2)
+    err2 = (np.interp(d["t_s"][early], s2["t"], s2["h_H4"]) - d["H4_m"][early]) / d["H4_m"][early]
+    base2 = series(args, "spheric_test2_2d_dx20mm")
+    err2_dbc = (np.interp(d["t_s"][early], base2["t"], base2["h_H4"]) - d["H4_m"][early]) / d["H4_m"][early]
+    peaks = []
+    for k in range(1, 5):
+        pe = first_peak(d["t_s"], moving_average(d["t_s"], d[f"P{k}_Pa"], SPHERIC_FILTER))[0]
+        ps = first_peak(s["t"], moving_average(s["t"], np.nan_to_num(s[f"p_P{k}"]), SPHERIC_FILTER))[0]
+        peaks.append(f"P{k} {ps:.0f} Pa ({100 * (ps - pe) / pe:+.0f}%)")
+    # What wets H1 early: the fluid within the kernel's support of its vertical line in the
+    # first frame after the gauge reads wet, in this run and in the DBC one.
+    support = 2.0 * resolved_number(args, run, "h_over_dx") * scene_dx(args, run)
+    later = [tf for tf in frames(os.path.join(args.results, run)) if tf[0] >= arr["H1"]]
+    t_f, path = later[0]
+    near = []
+    for name, frame in ((run, path), ("spheric_test2", frame_near(os.path.join(args.results, "spheric_test2"), t_f)[1])):
+        f = read_vtu(frame)
+        x = f["Points"][f["kind"] == 0]
+        on = np.hypot(x[:, 0] - 0.496, x[:, 1] - 0.5) < support
+        near.append(x[on, 2])
+    z = near[0]
+    # How far off the floor the flowing water stands: the 1st percentile of the fluid's z
+    # over the runway (x = 1.2-1.9 m, where the water arrived moving) and in the reservoir
+    # (x = 2.0-2.6 m, where it started at rest), across the box's width, at t = 0.5 s.
+    lift = {}
+    for name in ("spheric_test2", run):
+        f = read_vtu(frame_near(os.path.join(args.results, name), 0.5)[1])
+        x = f["Points"][f["kind"] == 0]
+        lift[name] = [float(np.percentile(x[(x[:, 0] > x0) & (x[:, 0] < x1) & (np.abs(x[:, 1] - 0.5) < 0.3), 2], 1))
+                      for x0, x1 in ((1.2, 1.9), (2.0, 2.6))]
+    where = (f"{len(z)} fluid particles within the kernel's support of its line, at z = {z.min():.2f} to "
+             f"{z.max():.2f} m" if len(z) else "no fluid within the kernel's support of its line")
+    return (
+        "**The walls against the reservoir's drain.** The same 3D case with mDBC walls (`physics.boundary: mdbc`, "
+        "docs/physics.md; everything else as the scene) drains the reservoir closer to the measured: H4's largest "
+        f"error over the first 2 s is {100 * np.max(np.abs(err)):.1f}% (rms {100 * np.sqrt(np.mean(err ** 2)):.1f}%) "
+        f"against DBC's {100 * h4_dbc:.1f}%, and the 2D section at the same dx gives "
+        f"{100 * np.max(np.abs(err2)):.1f}% against {100 * np.max(np.abs(err2_dbc)):.1f}%. DBC's floor holds "
+        "water that arrives moving further off it: at t = 0.5 s the lowest fluid over the runway (x = 1.2-1.9 m; "
+        f"the 1st percentile of z) stands at {lift['spheric_test2'][0]:.3f} m over DBC's floor and "
+        f"{lift[run][0]:.3f} m over mDBC's, while in the reservoir, where the water started at rest, at "
+        f"{lift['spheric_test2'][1]:.3f} and {lift[run][1]:.3f} m (the lattice put it at dx/2 = {0.5 * scene_dx(args, run):.3f} m): "
+        "the gap that grows under DBC's walls as their density follows the flow's compression, which mDBC "
+        "(English et al. 2022) was built to close. The rest does not follow: arrivals at H3 and H2 at "
+        f"{arr['H3']:.3f} and {arr['H2']:.3f} s (DBC {arrivals['H3'][1]:.3f} and {arrivals['H2'][1]:.3f} s), first "
+        f"peaks {', '.join(peaks)} ({SPHERIC_FILTER * 1000:.0f} ms average), and H1 reads {SPHERIC_WET * 100:.0f} cm "
+        f"from {arr['H1']:.3f} s ({100 * (arr['H1'] - arrivals['H1'][0]) / arrivals['H1'][0]:+.0f}%; measured "
+        f"{arrivals['H1'][0]:.3f} s): at t = {t_f:.2f} s, the first frame after, {where}, water thrown over the "
+        f"box and falling across the gauge's line (the DBC run has {len(near[1])} there then), while the measured "
+        f"gauge stays dry until {arrivals['H1'][0]:.3f} s. It ran {sm['steps']} steps in "
+        f"{sm['wall_seconds'] / 60:.1f} min on {sm['threads']} threads, and {sm.get('particles_out', 0)} fluid "
+        "particles passed through the box's walls and were removed (mDBC's known corner leak, docs/physics.md). "
+        "The scheme keeps DBC: mDBC would trade the H1 target for the H4 one."
+    )
+
+
 def spheric(args, md):
     """SPHERIC test 2: the four gauges and eight pressures against the measurements."""
     run = "spheric_test2"
@@ -602,6 +678,7 @@ def spheric(args, md):
                         f"{arr[1]:.3f} ({100 * (arr[1] - arrivals['H2'][0]) / arrivals['H2'][0]:+.0f}%) | {100 * e42:.1f}% | "
                         f"{1000 * lag2:+.0f} ms | "
                         f"{pk2:.0f} Pa at {t2:.3f} s ({100 * (pk2 - p1[0]) / p1[0]:+.0f}%) | {sm2['wall_seconds']:.0f} s |")
+    mdbc = spheric_mdbc(args, d, early, arrivals, h4_max)
     arr_ok = all(abs(e) <= 0.05 for _, _, e in arrivals.values())
     rows = [f"| arrival at {n} (level {SPHERIC_WET * 100:.0f} cm) within 5% | measured {te:.3f} s, SPH {ts:.3f} s "
             f"({100 * e:+.1f}%) | {'yes' if abs(e) <= 0.05 else 'no'} |" for n, (te, ts, e) in arrivals.items()]
@@ -706,6 +783,8 @@ def spheric(args, md):
         f"H4's largest error (late in the 2 s, where the level is lowest) falls too, {100 * res[0][3]:.1f}% to "
         f"{100 * res[-1][3]:.1f}% in the 2D section. The 3D case is held at dx = 0.02 m by the 30-minute budget "
         "on 2 cores: at 1 cm it would take about 16 times as long.",
+        "",
+        mdbc,
         "",
         "The flow at t = 0.4 s (the front nears the box) and 1.0 s (it has passed the box, hit the wall behind it and "
         "runs back); "

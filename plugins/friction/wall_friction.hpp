@@ -64,18 +64,27 @@ inline double wall_function_crossing(double kappa, double b) {
   return y;
 }
 
-// The drag acceleration (m/s^2) of wall element i (k_i = s.wall_friction[i] > 0) on fluid
-// particle a at distance r < support from it; zero behind the element's surface.
+// What wall element i (k_i = s.wall_friction[i] > 0) does to fluid particle a at distance
+// r < support from it: the drag acceleration (m/s^2) and the power per unit mass it takes
+// from a's motion relative to the wall (W/kg, >= 0: -acc . (v_a - v_wall,i) = k_i W |rel_t|^2,
+// the heat of `energy: thermal`). Both zero behind the element's surface.
+template <int D>
+struct WallDrag {
+  Vec<D> acc = Vec<D>::Zero();
+  double power = 0;
+};
+
 template <int D, class K>
-inline Vec<D> wall_friction_accel(const State<D>& s, const K& k, std::size_t a, std::size_t i, double r) {
+inline WallDrag<D> wall_drag(const State<D>& s, const K& k, std::size_t a, std::size_t i, double r) {
   const double ki = s.wall_friction[i];
-  if (ki == 0.0) return Vec<D>::Zero();  // no element, or no fluid in front of it: no normal either
+  if (ki == 0.0) return {};  // no element, or no fluid in front of it: no normal either
   const Vec<D> n = s.wall_friction_normal[i];
-  if (n.dot(s.fluid.r[a]) <= s.wall_friction_level[i]) return Vec<D>::Zero();
+  if (n.dot(s.fluid.r[a]) <= s.wall_friction_level[i]) return {};
   Vec<D> rel = s.fluid.v[a];
   if (s.has_wall_motion()) rel -= s.wall_motion(i);
   rel -= rel.dot(n) * n;
-  return -(ki * k.w(r)) * rel;
+  const double kw = ki * k.w(r);
+  return {-kw * rel, kw * rel.squaredNorm()};
 }
 
 template <int D>
@@ -175,15 +184,14 @@ class LogLawWallFriction final : public WallFriction<D> {
     const NeighbourList& list = s.fluid_walls.offset.empty() ? s.fluid_repulsive : s.fluid_walls;
     const auto n = static_cast<long>(s.fluid_owned());
     // With the thermal energy equation the work the drag takes from the fluid's motion
-    // relative to the wall is its heat: de_a/dt += -sum_i acc_ai . (v_a - v_wall,i), >= 0,
-    // so that kinetic plus thermal energy keeps the balance the pair terms give it.
+    // relative to the wall is its heat: de_a/dt += sum_i power_ai (wall_drag), so that
+    // kinetic plus thermal energy keeps the balance the pair terms give it.
     double* dedt = s.thermal() ? s.fluid.extra[s.dedt_field].data() : nullptr;
-    const bool moving = s.has_wall_motion();
     double max_acc2 = s.max_accel * s.max_accel;
 #pragma omp parallel for schedule(static) reduction(max : max_acc2)
     for (long a = 0; a < n; ++a) {
       const auto ua = static_cast<std::size_t>(a);
-      const Vec<D> ra = s.fluid.r[ua], va = s.fluid.v[ua];
+      const Vec<D> ra = s.fluid.r[ua];
       Vec<D> acc = Vec<D>::Zero();
       double heat = 0;
       bool any = false;
@@ -192,9 +200,9 @@ class LogLawWallFriction final : public WallFriction<D> {
         if (s.wall_friction[i] == 0.0) continue;
         const double r2 = (ra - s.walls.r[i]).squaredNorm();
         if (r2 >= k.support2) continue;
-        const Vec<D> acc_i = wall_friction_accel<D>(s, k, ua, i, std::sqrt(r2));
-        acc += acc_i;
-        if (dedt) heat -= acc_i.dot(moving ? Vec<D>(va - s.wall_motion(i)) : va);
+        const WallDrag<D> drag = wall_drag<D>(s, k, ua, i, std::sqrt(r2));
+        acc += drag.acc;
+        heat += drag.power;
         any = true;
       }
       if (!any) continue;
