@@ -536,20 +536,22 @@ def spheric_picture(args, run, t, box):
     return savefig(fig, args, f"spheric_t{t:.1f}.png".replace(".", "_", 1))
 
 
-def spheric_mdbc(args, d, early, arrivals, h4_dbc):
+def h4_errors(d, early, s):
+    """The computed H4 level's relative error against the measured, at the measured times `early`."""
+    return (np.interp(d["t_s"][early], s["t"], s["h_H4"]) - d["H4_m"][early]) / d["H4_m"][early]
+
+
+def spheric_mdbc(args, d, early, arrivals, h4_dbc, h4_dbc_2d, measured_peaks):
     """The paragraph on the 3D case (and the 2D section at its dx) with mDBC walls: the
-    reservoir's drain (H4), the arrivals, the first impact, and what the gauge at H1 reads."""
+    reservoir's drain (H4), the arrivals, the first impact, and what the gauge at H1 reads.
+    h4_dbc, h4_dbc_2d: H4's largest errors with DBC (3D, 2D at 20 mm); measured_peaks: P1-P4's
+    first peaks (Pa, 5 ms average), as spheric() has them."""
     run, run2 = cases.SPHERIC_MDBC_RUNS
     s, sm = series(args, run), summary(args, run)
     arr = {n: first_time(s["t"], s[f"h_{n}"], SPHERIC_WET) for n in ("H1", "H2", "H3")}
-    err = (np.interp(d["t_s"][early], s["t"], s["h_H4"]) - d["H4_m"][early]) / d["H4_m"][early]
-    s2 = series(args, run2)
-    err2 = (np.interp(d["t_s"][early], s2["t"], s2["h_H4"]) - d["H4_m"][early]) / d["H4_m"][early]
-    base2 = series(args, "spheric_test2_2d_dx20mm")
-    err2_dbc = (np.interp(d["t_s"][early], base2["t"], base2["h_H4"]) - d["H4_m"][early]) / d["H4_m"][early]
+    err, err2 = h4_errors(d, early, s), h4_errors(d, early, series(args, run2))
     peaks = []
-    for k in range(1, 5):
-        pe = first_peak(d["t_s"], moving_average(d["t_s"], d[f"P{k}_Pa"], SPHERIC_FILTER))[0]
+    for k, pe in enumerate(measured_peaks, start=1):
         ps = first_peak(s["t"], moving_average(s["t"], np.nan_to_num(s[f"p_P{k}"]), SPHERIC_FILTER))[0]
         peaks.append(f"P{k} {ps:.0f} Pa ({100 * (ps - pe) / pe:+.0f}%)")
     # What wets H1 early: the fluid within the kernel's support of its vertical line in the
@@ -580,7 +582,7 @@ def spheric_mdbc(args, d, early, arrivals, h4_dbc):
         "docs/physics.md; everything else as the scene) drains the reservoir closer to the measured: H4's largest "
         f"error over the first 2 s is {100 * np.max(np.abs(err)):.1f}% (rms {100 * np.sqrt(np.mean(err ** 2)):.1f}%) "
         f"against DBC's {100 * h4_dbc:.1f}%, and the 2D section at the same dx gives "
-        f"{100 * np.max(np.abs(err2)):.1f}% against {100 * np.max(np.abs(err2_dbc)):.1f}%. DBC's floor holds "
+        f"{100 * np.max(np.abs(err2)):.1f}% against {100 * h4_dbc_2d:.1f}%. DBC's floor holds "
         "water that arrives moving further off it: at t = 0.5 s the lowest fluid over the runway (x = 1.2-1.9 m; "
         f"the 1st percentile of z) stands at {lift['spheric_test2'][0]:.3f} m over DBC's floor and "
         f"{lift[run][0]:.3f} m over mDBC's, while in the reservoir, where the water started at rest, at "
@@ -621,12 +623,11 @@ def spheric(args, md):
     png_h = savefig(fig, args, "spheric_heights.png")
     # H4: the level over the first 2 s, on the measured times.
     early = (d["t_s"] <= min(2.0, t_end))
-    h4 = np.interp(d["t_s"][early], s["t"], s["h_H4"])
-    h4_err = (h4 - d["H4_m"][early]) / d["H4_m"][early]
+    h4_err = h4_errors(d, early, s)
     h4_max, h4_rms = float(np.max(np.abs(h4_err))), float(np.sqrt(np.mean(h4_err ** 2)))
     lag3, rms3 = drawdown_lag(d, s)
     fig, axes = plt.subplots(2, 4, figsize=(15, 6), sharex=True)
-    p_rows, p1 = [], None
+    p_rows, p1, measured_peaks = [], None, []
     for k, ax in enumerate(axes.flat, start=1):
         name = f"P{k}"
         pe = moving_average(d["t_s"], d[f"{name}_Pa"], SPHERIC_FILTER)
@@ -639,6 +640,7 @@ def spheric(args, md):
         # The first impact: the largest value in [0.3, 0.7) s (measured P1: 0.415 s), after
         # the sensors' initial offsets.
         (pk_e, t_e), (pk_s, t_s) = first_peak(d["t_s"], pe), first_peak(s["t"], ps)
+        measured_peaks.append(pk_e)
         raw_e, raw_s = first_peak(d["t_s"], d[f"{name}_Pa"])[0], first_peak(s["t"], ps_raw)[0]
         p_rows.append(f"| {name} | {t_e:.3f} | {pk_e:.0f} | {t_s:.3f} | {pk_s:.0f} "
                       f"({100 * (pk_s - pk_e) / pk_e:+.0f}%) | {raw_e:.0f} | {raw_s:.0f} |")
@@ -670,15 +672,15 @@ def spheric(args, md):
         s2, sm2 = series(args, name2), summary(args, name2)
         arr = [first_time(s2["t"], s2[f"h_{n}"], SPHERIC_WET) for n in ("H3", "H2")]
         pk2, t2 = first_peak(s2["t"], moving_average(s2["t"], np.nan_to_num(s2["p_P1"]), SPHERIC_FILTER))
-        h42 = np.interp(d["t_s"][early], s2["t"], s2["h_H4"])
-        e42 = float(np.max(np.abs((h42 - d["H4_m"][early]) / d["H4_m"][early])))
+        e42 = float(np.max(np.abs(h4_errors(d, early, s2))))
         lag2 = drawdown_lag(d, s2)[0]
         res.append((dx2, arr, pk2, e42, lag2))
         res_rows.append(f"| {dx2 * 1000:g} mm | {sm2['fluid_particles']:,} | {arr[0]:.3f} ({100 * (arr[0] - arrivals['H3'][0]) / arrivals['H3'][0]:+.0f}%) | "
                         f"{arr[1]:.3f} ({100 * (arr[1] - arrivals['H2'][0]) / arrivals['H2'][0]:+.0f}%) | {100 * e42:.1f}% | "
                         f"{1000 * lag2:+.0f} ms | "
                         f"{pk2:.0f} Pa at {t2:.3f} s ({100 * (pk2 - p1[0]) / p1[0]:+.0f}%) | {sm2['wall_seconds']:.0f} s |")
-    mdbc = spheric_mdbc(args, d, early, arrivals, h4_max)
+    h4_2d_20mm = next(r[3] for r in res if abs(r[0] - 0.02) < 1e-12)
+    mdbc = spheric_mdbc(args, d, early, arrivals, h4_max, h4_2d_20mm, measured_peaks[:4])
     arr_ok = all(abs(e) <= 0.05 for _, _, e in arrivals.values())
     rows = [f"| arrival at {n} (level {SPHERIC_WET * 100:.0f} cm) within 5% | measured {te:.3f} s, SPH {ts:.3f} s "
             f"({100 * e:+.1f}%) | {'yes' if abs(e) <= 0.05 else 'no'} |" for n, (te, ts, e) in arrivals.items()]
