@@ -95,8 +95,20 @@ TEST_CASE("Verlet with more density diffusion than its Euler steps hold: density
   CHECK(outcome(with("integrator.euler_every=40"), message) == "density_bound");
   CHECK(contains(message, "with verlet"));
   CHECK(contains(message, "integrator.euler_every (it is 40)"));
+  CHECK(contains(message, "(here physics.density_diffusion, physics.viscosity)"));
   CHECK(outcome(with("integrator.euler_every=10")) == "completed");
   CHECK(outcome(with("integrator={type: symplectic}")) == "completed");
+}
+
+TEST_CASE("Verlet's hint stays out of a failure where the scene has no diffusive term") {
+  // The still tank with too large a fixed step fails on its density bound under Verlet too;
+  // without density diffusion or viscosity the leapfrog's amplification is not the cause.
+  std::string message;
+  CHECK(outcome(load_scene(kStill, {"end_time=0.1", "time_step={type: fixed, dt: 0.005}", "integrator=verlet",
+                                    "physics.viscosity=none"}),
+                message) == "density_bound");
+  CHECK(contains(message, "health.max_density_deviation"));
+  CHECK_FALSE(contains(message, "with verlet"));
 }
 
 TEST_CASE("fluid thrown out of the domain faster than max_lost_per_step allows: cause out_of_domain") {

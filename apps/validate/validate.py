@@ -131,7 +131,7 @@ def best_delay(args, datasets):
 def fronts(args, md):
     mm = [ds for ds in cases.FRONT_DATA if ds[0].startswith("martin_moyce")]
     delay = best_delay(args, mm)
-    rows, results, halves = [], {}, []
+    rows, results, halves, delayed = [], {}, [], {}
     fig, axes = plt.subplots(1, len(cases.FRONT_DATA), figsize=(4.2 * len(cases.FRONT_DATA), 3.8))
     for ax, (run, refname, a, tscale, label, tlabel) in zip(axes, cases.FRONT_DATA):
         d, err = front_errors(args, run, refname, a, tscale)
@@ -143,7 +143,7 @@ def fronts(args, md):
         worst_plain = 100 * np.max(np.abs(err["front"]))
         worst_d = 100 * np.max(np.abs(err_d["front_joined"]))
         mean = 100 * np.mean(err["front_joined"])
-        results[label] = worst
+        results[label], delayed[label] = worst, worst_d
         rows.append(f"| {label} | {len(d['T'])} | {d['T'].max():.2f} | {mean:+.1f}% | {worst:.1f}% | "
                     f"{worst_plain:.1f}% | {worst_d:.1f}% | {'yes' if worst <= 10 else 'no'} |")
         T = s["t"] * tscale
@@ -157,12 +157,13 @@ def fronts(args, md):
     axes[0].legend(fontsize=7)
     png = savefig(fig, args, "fronts.png")
     alphas = [0.02] + cases.FRONT_ALPHAS
-    alpha_rows = []
+    alpha_rows, alpha_worst = [], {al: {} for al in alphas}
     for run, refname, a, tscale, label, _ in cases.FRONT_DATA:
         cells = []
         for al in alphas:
             name = run if al == 0.02 else f"{run}_alpha{al:g}"
             e = 100 * front_errors(args, name, refname, a, tscale)[1]["front_joined"]
+            alpha_worst[al][label] = np.max(np.abs(e))
             cells.append(f"{np.mean(e):+.1f}%, worst {np.max(np.abs(e)):.1f}%")
         alpha_rows.append(f"| {label} | " + " | ".join(cells) + " |")
 
@@ -258,7 +259,8 @@ def fronts(args, md):
         f"by {min(w for _, w in mdbc_moves):+.1f} to {max(w for _, w in mdbc_moves):+.1f}.",
         "",
     ]
-    return results, delay
+    return {"worst": results, "delay": delay, "delayed": delayed, "halves": halves,
+            "alpha_worst": alpha_worst[max(alphas)], "alpha_max": max(alphas)}
 
 
 # ---- the thesis' tables 6.2-6.4 --------------------------------------------------------
@@ -266,7 +268,7 @@ def fronts(args, md):
 def thesis_tables(args, md):
     d = read_thesis_fronts(args)
     rows, probe_times = [], []  # probe_times: (x (m), thesis' t, our arrival (s))
-    no_worse = []
+    no_worse, missed = [], []  # missed: (case, alpha, t, its error, ours) where ours is the larger
     sq = ref(args, "martin_moyce_1952_square.csv")
     mm_g1 = [100 * 0.114 * np.interp(t * math.sqrt(G / 0.114), sq["T"], sq["Z"]) for t in (0.1, 0.2)]
     for case, alpha, t, x_exp, x_th in d:
@@ -278,6 +280,8 @@ def thesis_tables(args, md):
         e_us = 100 * (x_exp - x_sph) / x_exp
         ok = abs(e_us) <= abs(e_th) + 1e-9
         no_worse.append(ok)
+        if not ok:
+            missed.append((case, alpha, t, e_th, e_us))
         rows.append(f"| {case} | {alpha:g} | {t:g} | {x_exp:g} | {x_th:g} | {e_th:+.1f}% | {x_sph:.1f} | "
                     f"{e_us:+.1f}% | {'yes' if ok else 'no'} |")
         if case == "lobovsky_h300":
@@ -330,7 +334,7 @@ def thesis_tables(args, md):
         lobovsky_arrivals_text(probe_times) + " The scenes are not tuned to absorb either.",
         "",
     ]
-    return all(no_worse), sum(no_worse), len(no_worse)
+    return {"n": sum(no_worse), "total": len(no_worse), "missed": missed, "g1_scaled": mm_g1}
 
 
 def lobovsky_arrivals_text(probe_times):
@@ -600,7 +604,7 @@ def spheric_mdbc(args, d, early, arrivals, h4_dbc, h4_dbc_2d, measured_peaks):
                       for x0, x1 in ((1.2, 1.9), (2.0, 2.6))]
     where = (f"{len(z)} fluid particles within the kernel's support of its line, at z = {z.min():.2f} to "
              f"{z.max():.2f} m" if len(z) else "no fluid within the kernel's support of its line")
-    return (
+    return float(np.max(np.abs(err))), (
         "**The walls against the reservoir's drain.** The same 3D case with mDBC walls (`physics.boundary: mdbc`, "
         "docs/physics.md; everything else as the scene) drains the reservoir closer to the measured: H4's largest "
         f"error over the first 2 s is {100 * np.max(np.abs(err)):.1f}% (rms {100 * np.sqrt(np.mean(err ** 2)):.1f}%) "
@@ -634,7 +638,8 @@ SPHERIC_H3_FROM_DOOR = 1.992 - 1.488  # m
 def spheric_time_origin(args, arrivals, section_h3):
     """The paragraph on the data's time origin: how long the classic experiments' fronts and
     this scheme's take to run as far from the column as H3 stands from the door, in
-    t sqrt(g/H), against the MARIN gauge's arrival at H3."""
+    t sqrt(g/H), against the MARIN gauge's arrival at H3. Returns the paragraph's lines and
+    (MARIN's time, the classic data's shortest and longest)."""
     reach = SPHERIC_H3_FROM_DOOR / SPHERIC_H  # in units of the column's height
     rows, data_t, sph_t = [], [], []
     for run, refname, a, tscale, label, _ in cases.FRONT_DATA:
@@ -680,7 +685,7 @@ def spheric_time_origin(args, arrivals, section_h3):
         "while its first contact with the far wall agrees with the scheme's (the Lobovsky section): a shift of "
         "its time origin alone would not give both. The report does not shift the data: no offset is documented, "
         "and fitting one would take the H3 target out of the comparison instead of meeting it.",
-    ]
+    ], (te, min(data_t), max(data_t))
 
 
 def spheric(args, md):
@@ -762,20 +767,45 @@ def spheric(args, md):
                         f"{1000 * lag2:+.0f} ms | "
                         f"{pk2:.0f} Pa at {t2:.3f} s ({100 * (pk2 - p1[0]) / p1[0]:+.0f}%) | {sm2['wall_seconds']:.0f} s |")
     h4_2d_20mm = next(r[3] for r in res if abs(r[0] - 0.02) < 1e-12)
-    mdbc = spheric_mdbc(args, d, early, arrivals, h4_max, h4_2d_20mm, measured_peaks[:4])
+    base10 = next(r for r in res if abs(r[0] - 0.01) < 1e-12)  # the variants' resolution
+    h4_mdbc, mdbc = spheric_mdbc(args, d, early, arrivals, h4_max, h4_2d_20mm, measured_peaks[:4])
     arr_ok = all(abs(e) <= 0.05 for _, _, e in arrivals.values())
+    # Where a target is missed: the best number the section reaches, and what limits it.
+    finest = res[-1]
+    origin, (t_marin, t_classic_lo, t_classic_hi) = spheric_time_origin(args, arrivals, [r[1][0] for r in res])
+    late_start = (f"the MARIN water reads wet at H3 at {t_marin:.2f} t sqrt(g/H), where every classic collapse's "
+                  f"data reach as far at {t_classic_lo:.2f}-{t_classic_hi:.2f} (below, 'When did the MARIN water "
+                  "start?'): a column let go at t = 0 does not, and the data do not document their time origin; "
+                  "not shifted")
+    limits = {
+        "H3": f"{finest[1][0]:.3f} s ({100 * (finest[1][0] - arrivals['H3'][0]) / arrivals['H3'][0]:+.0f}%) in the 2D "
+              f"section at {finest[0] * 1000:g} mm; no wall model, viscosity or sound speed moves it by more than "
+              f"{max(abs(var[v][0] - base10[1][0]) for v in ('mdbc', 'alpha0', 'c40')):.3f} s: " + late_start,
+        "H2": f"{finest[1][1]:.3f} s ({100 * (finest[1][1] - arrivals['H2'][0]) / arrivals['H2'][0]:+.0f}%) in the 2D "
+              f"section at {finest[0] * 1000:g} mm, the lattice's late start shrinking with dx (H4's fall lags "
+              f"{1000 * finest[4]:.0f} ms there, {1000 * lag3:.0f} ms in 3D); the rest as at H3",
+    }
     rows = [f"| arrival at {n} (level {SPHERIC_WET * 100:.0f} cm) within 5% | measured {te:.3f} s, SPH {ts:.3f} s "
-            f"({100 * e:+.1f}%) | {'yes' if abs(e) <= 0.05 else 'no'} |" for n, (te, ts, e) in arrivals.items()]
+            f"({100 * e:+.1f}%) | {'yes' if abs(e) <= 0.05 else 'no'} | {limits.get(n, '') if abs(e) > 0.05 else ''} |"
+            for n, (te, ts, e) in arrivals.items()]
+    h4_limit = (f"{100 * h4_mdbc:.1f}% with mDBC walls, which lose H1 (below); {100 * finest[3]:.1f}% in the 2D "
+                f"section at {finest[0] * 1000:g} mm: DBC's floor holds moving water further off it, and the "
+                f"30-minute budget holds the 3D case at dx = {dx:g} m")
     rows.append(f"| H4 level within 10% over the first 2 s | largest {100 * h4_max:.1f}%, rms {100 * h4_rms:.1f}% "
-                f"| {'yes' if h4_max <= 0.10 else 'no'} |")
+                f"| {'yes' if h4_max <= 0.10 else 'no'} | {h4_limit if h4_max > 0.10 else ''} |")
+    p1_limit = (f"{finest[2]:.0f} Pa ({100 * (finest[2] - p1[0]) / p1[0]:+.0f}%) in the 2D section at "
+                f"{finest[0] * 1000:g} mm, falling with dx; the 3D face's mean {face_s[0]:.0f} Pa against the "
+                f"measured P1-P4's {face_e[0]:.0f} Pa ({100 * (face_s[0] - face_e[0]) / face_e[0]:+.0f}%). At "
+                f"dx = {dx:g} m the front meets the box as a block whose weakly compressible water hammer (rho c0 |u|) rings "
+                f"through the {SPHERIC_FILTER * 1000:.0f} ms average (twice c0 in the section: "
+                f"{100 * (var['c40'][2] - base10[2]) / base10[2]:+.0f}%); the budget holds the 3D case there")
     rows.append(f"| first peak of P1 within 25% ({SPHERIC_FILTER * 1000:.0f} ms average on both) | measured "
                 f"{p1[0]:.0f} Pa at {p1[3]:.3f} s, SPH {p1[1]:.0f} Pa at {p1[4]:.3f} s ({100 * p1[2]:+.0f}%) | "
-                f"{'yes' if abs(p1[2]) <= 0.25 else 'no'} |")
+                f"{'yes' if abs(p1[2]) <= 0.25 else 'no'} | {p1_limit if abs(p1[2]) > 0.25 else ''} |")
     rows.append(f"| runs in under 30 minutes on 2 cores | {sm['fluid_particles']:,} fluid + "
                 f"{sm['wall_particles']:,} wall particles, {sm['steps']} steps to {sm['t']:.2f} s in "
                 f"{sm['wall_seconds'] / 60:.1f} min on {sm['threads']} threads | "
-                f"{'yes' if sm['wall_seconds'] < 1800 and sm['threads'] <= 2 else 'no'} |")
-    base10 = next(r for r in res if abs(r[0] - 0.01) < 1e-12)  # the variants' resolution
+                f"{'yes' if sm['wall_seconds'] < 1800 and sm['threads'] <= 2 else 'no'} | |")
     md += [
         SPHERIC_HEADING,
         "",
@@ -796,8 +826,8 @@ def spheric(args, md):
         f"{SPHERIC_FILTER * 1000:.0f} ms (the computed series is written every 0.1 ms, about every step, so "
         "its average is not an aliased one); the table also gives the raw peaks.",
         "",
-        "| target | result | met |",
-        "|---|---|---|",
+        "| target | result | met | where missed: the best reached, and what limits it |",
+        "|---|---|---|---|",
     ] + rows + [
         "",
         f"![SPHERIC heights]({png_h})",
@@ -868,7 +898,7 @@ def spheric(args, md):
         f"{100 * res[-1][3]:.1f}% in the 2D section. The 3D case is held at dx = 0.02 m by the 30-minute budget "
         "on 2 cores: at 1 cm it would take about 16 times as long.",
         "",
-        *spheric_time_origin(args, arrivals, [r[1][0] for r in res]),
+        *origin,
         "",
         mdbc,
         "",
@@ -1168,10 +1198,60 @@ def resolution(args, md):
            "Refining also brings it closer to the data."),
         "",
     ]
-    return order
+    return order, [r[3] for r in rows], [r[0] for r in rows]
 
 
 # ---- the report ------------------------------------------------------------------------------
+
+def fronts_best(fr, res_worst, res_n):
+    """The Targets table's last cell for the fronts: the best number reached and what limits it."""
+    still = [k for k, v in fr["delayed"].items() if v > 10]
+    late = {label: later for label, _, later in fr["halves"]}
+    text = (f"with one release delay fitted to both Martin & Moyce sets ({1000 * fr['delay']:.1f} ms): worst "
+            + ", ".join(f"{v:.1f}%" for v in fr["delayed"].values()))
+    if still:
+        text += ("; " + ", ".join(f"{k} still misses (its record's second half is {late[k]:+.1f}% ahead, "
+                                  "which no delay at the release mends)" for k in still))
+    return (text + ". The worst errors sit early in the records, where the experiments' diaphragm or plate "
+            "still held the column that the model releases at once; refining moves the front away from the "
+            "data, not toward it (Koshizuka & Oka worst "
+            + ", ".join(f"{w:.1f}%" for w in res_worst) + " at L/" + ", ".join(f"{n}" for n in res_n)
+            + f"). alpha = {fr['alpha_max']:g} gives worst "
+            f"{min(fr['alpha_worst'].values()):.1f}-{max(fr['alpha_worst'].values()):.1f}% "
+            f"({sum(v > 10 for v in fr['alpha_worst'].values())} of {len(fr['alpha_worst'])} sets still over 10%) "
+            "through a numerical friction that scales with h, not a model of the floor: not used")
+
+
+def data_spread(args):
+    """The largest relative difference between the 2:1 columns' data sets, Koshizuka & Oka
+    against each Martin & Moyce 2:1 set at K&O's times within that set's record (the same
+    aspect ratio and the same T = t sqrt(2g/a))."""
+    ko = ref(args, "koshizuka_oka_1996_front.csv")
+    out = 0.0
+    for refname in ("martin_moyce_1952_2to1.csv", "martin_moyce_1952_2to1_fig3_digitized.csv"):
+        mm = ref(args, refname)
+        on = (ko["T"] >= mm["T"].min()) & (ko["T"] <= mm["T"].max())
+        z = np.interp(ko["T"][on], mm["T"], mm["Z"])
+        out = max(out, float(np.max(np.abs(ko["Z"][on] - z) / z)))
+    return out
+
+
+def thesis_best(th, spread):
+    """The Targets table's last cell for the thesis' tables; spread: data_spread()."""
+    if not th["missed"]:
+        return ""
+    its = [abs(e) for _, _, _, e, _ in th["missed"]]
+    g1 = [m for m in th["missed"] if m[0] == "cruchaga_g1" and abs(m[2] - 0.2) < 1e-9]
+    text = ("larger at " + "; ".join(f"{c} t = {t:g} s, alpha {a:g} (ours {e:+.1f}%, its {e_th:+.1f}%)"
+                                     for c, a, t, e_th, e in th["missed"])
+            + f". At those times 2D-SPHysics' error is {min(its):.1f}-{max(its):.1f}%, inside the experiments' "
+            f"own spread (Koshizuka & Oka's 2:1 column and Martin & Moyce's differ by up to {100 * spread:.0f}%)")
+    if g1:
+        text += (f"; at cruchaga_g1, 0.2 s the thesis' experiment (29 cm) is behind Martin & Moyce's square "
+                 f"column scaled to it ({th['g1_scaled'][1]:.1f} cm), which our front follows")
+    return text
+
+
 
 def main():
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
@@ -1225,32 +1305,38 @@ def main():
         "",
     ]
     md = []
-    front_res, delay = fronts(args, md)
-    tables_ok, tables_n, tables_total = thesis_tables(args, md)
+    fr = fronts(args, md)
+    th = thesis_tables(args, md)
     lob = lobovsky(args, md)
     gate(args, md)
     spheric(args, md)
     box(args, md)
-    order = resolution(args, md)
+    order, res_worst, res_n = resolution(args, md)
     runs = ["| run | what | fluid particles | steps | wall time (s) | status |", "|---|---|---|---|---|---|"]
     for run in cases.RUNS:
         sm = summary(args, run.name)
         runs.append(f"| {run.name} | {run.about} | {sm['fluid_particles']} | {sm['steps']} | "
                     f"{sm['wall_seconds']:.0f} | {sm['status']} |")
-    worst_front = max(front_res.values())
     targets = [
         "## Targets",
         "",
-        "| target | result | met |",
-        "|---|---|---|",
-        f"| fronts within 10% of each data set over its record | worst {worst_front:.1f}% "
-        f"({', '.join(f'{k}: {v:.1f}%' for k, v in front_res.items())}) | {'yes' if worst_front <= 10 else 'no'} |",
-        f"| the thesis' tables: our error no larger than its SPHysics error | {tables_n} of {tables_total} times "
-        f"| {'yes' if tables_ok else 'no'} |",
-        f"| Lobovsky sensor 2: peak time within 5% of the median's | {lob[2]:+.1f}% | {'yes' if lob[0] else 'no'} |",
+        "Where a target is missed, the last column gives the best number this report reaches and what limits "
+        "it (each from the section that measures it, below).",
+        "",
+        "| target | result | met | where missed: the best reached, and what limits it |",
+        "|---|---|---|---|",
+        f"| fronts within 10% of each data set over its record | worst {max(fr['worst'].values()):.1f}% "
+        f"({', '.join(f'{k}: {v:.1f}%' for k, v in fr['worst'].items())}) | "
+        f"{'yes' if max(fr['worst'].values()) <= 10 else 'no'} | {fronts_best(fr, res_worst, res_n)} |",
+        f"| the thesis' tables: our error no larger than its SPHysics error | {th['n']} of {th['total']} times "
+        f"| {'yes' if th['n'] == th['total'] else 'no'} | {thesis_best(th, data_spread(args))} |",
+        f"| Lobovsky sensor 2: peak time within 5% of the median's | {lob[2]:+.1f}% | {'yes' if lob[0] else 'no'} "
+        "| |",
         f"| Lobovsky sensor 2: peak within 0.8 x 2.5% peak and 1.2 x 97.5% peak | {lob[3]:.2f} | "
-        f"{'yes' if lob[1] else 'no'} |",
-        f"| resolution study converges to itself | observed order {order:.2f} | {'yes' if order > 0 else 'no'} |",
+        f"{'yes' if lob[1] else 'no'} | |",
+        f"| resolution study converges to itself | observed order {order:.2f} | {'yes' if order > 0 else 'no'} | |",
+        "",
+        "SPHERIC test 2's targets (the 3D case) are in its section, with the same column.",
         "",
     ]
     total = sum(summary(args, run.name)["wall_seconds"] for run in cases.RUNS)

@@ -44,7 +44,7 @@ std::vector<std::array<double, 6>> body_loads(const State<D>& s, const Kernel<D>
         using Tn = std::decay_t<decltype(tens)>;
         const detail::PairSource<D> walls(s.walls);
         const NoDiffusion diff;
-        const bool friction = !s.wall_friction.empty();
+        const bool friction = !s.wall_friction.empty(), moving = s.has_wall_motion();
         double inv_wdp = 0;
         if constexpr (Tn::kActive) inv_wdp = 1.0 / k.w(tens.dp);
 #pragma omp parallel
@@ -63,11 +63,10 @@ std::vector<std::array<double, 6>> body_loads(const State<D>& s, const Kernel<D>
                 detail::add_pairs<D, K, V, NoDiffusion, Tn, false, false, false>(
                     k, visc, diff, tens, inv_wdp, static_cast<std::uint32_t>(i), a, walls, one, 1);
                 if (friction) {  // the wall function's drag of element b (plugins/friction)
-                  const double r = (f.r[i] - s.walls.r[b]).norm();
-                  if (r < k.support) {
-                    const Vec<D> drag = wall_drag<D>(s, k, static_cast<std::size_t>(i), b, r).acc;
-                    for (int d = 0; d < D; ++d) a.acc[d] += drag[d];
-                  }
+                  const auto ui = static_cast<std::size_t>(i);
+                  const Vec<D> drag = moving ? wall_drag<D, K, true, false>(k, s, f.r[ui], f.v[ui], one, 1).acc
+                                             : wall_drag<D, K, false, false>(k, s, f.r[ui], f.v[ui], one, 1).acc;
+                  for (int d = 0; d < D; ++d) a.acc[d] += drag[d];
                 }
                 // The pair's force on b, applied at r_b; 2D vectors embedded as (x, 0, z).
                 double F[3] = {0, 0, 0}, r[3] = {0, 0, 0};

@@ -118,8 +118,12 @@ class Integrator {
   virtual void step(State<D>& s, double dt, Stepper<D>& stepper) = 0;
   virtual int rhs_per_step() const = 0;
   // What the health checks add to a blow-up's diagnosis (density bound, NaN) where the
-  // integrator itself may be the cause: "; ..." or empty.
-  virtual std::string failure_hint() const { return {}; }
+  // integrator itself may be the cause: "; ..." or empty. diffusive_terms: the scene's
+  // diffusive terms by their keys ("physics.density_diffusion, physics.viscosity"), or empty.
+  virtual std::string failure_hint(const std::string& diffusive_terms) const {
+    (void)diffusive_terms;
+    return {};
+  }
 };
 
 struct TimeStepChoice {

@@ -704,10 +704,17 @@ void Simulation<D>::check_health() const {
     return fmt::format("particle {} at ({}) at t = {:.6f} s (step {})", f.id[k],
                        fmt::join(f.r[k].data(), f.r[k].data() + D, ", "), s_.t, s_.step);
   };
+  if (first_nan == n && first_dense == n) return;
+  // The scene's diffusive terms, which Verlet's leapfrog step amplifies (its failure_hint).
+  std::string diffusive;
+  if (!std::holds_alternative<NoDiffusion>(model_.diffusion)) diffusive = "physics.density_diffusion";
+  if (!std::holds_alternative<NoViscosity>(model_.viscosity))
+    diffusive += (diffusive.empty() ? "" : ", ") + std::string("physics.viscosity");
+  const std::string hint = model_.integrator->failure_hint(diffusive);
   if (first_nan < n)
     throw RuntimeFailure("nan", fmt::format("NaN or Inf in {}: the step before it blew up; a smaller time step "
                                             "(time_step.cfl) or more viscosity usually cures it{}",
-                                            where(first_nan), model_.integrator->failure_hint()));
+                                            where(first_nan), hint));
   if (first_dense < n) {
     const double rho = f.rho[static_cast<std::size_t>(first_dense)];
     throw RuntimeFailure(
@@ -715,7 +722,7 @@ void Simulation<D>::check_health() const {
         fmt::format("density {:.6g} kg/m^3 (|rho/rho0 - 1| = {:.3g} > health.max_density_deviation = {}) in {}: "
                     "the fluid is far from incompressible; raise c0 (fluid.c0_coefficient), add a density "
                     "filter or diffusion, or lower time_step.cfl{}",
-                    rho, std::abs(rho * inv_rho0 - 1.0), bound, where(first_dense), model_.integrator->failure_hint()));
+                    rho, std::abs(rho * inv_rho0 - 1.0), bound, where(first_dense), hint));
   }
 }
 

@@ -68,27 +68,71 @@ inline double wall_function_crossing(double kappa, double b) {
   return y;
 }
 
-// What wall element i (k_i = s.wall_friction[i] > 0) does to fluid particle a at distance
-// r < support from it: the drag acceleration (m/s^2) and the power per unit mass it takes
-// from a's motion relative to the wall (W/kg, >= 0: -acc . (v_a - v_wall,i) = k_i W |rel_t|^2,
-// the heat of `energy: thermal`). Both zero behind the element's surface.
+// The drag of the wall elements idx[0, count) (State::wall_friction and its normals and
+// levels) on a fluid particle at ra moving at va: its acceleration (m/s^2), the power per
+// unit mass it takes from the particle's motion relative to the walls (W/kg, >= 0: the heat
+// of `energy: thermal`, kHeat only) and how many elements act. An element adds
+//   acc -= k_i W_ai rel_t,  power += k_i W_ai |rel_t|^2,  rel_t = ((v_a - v_wall,i) along the wall)
+// where k_i > 0 (0: no element, or no fluid in front of it, and then no normal either),
+// within the support, in front of its surface only. idx is padded to whole 8-lane vectors
+// (core/neighbours/neighbour_list.hpp): branch-free, so it vectorises across the list as the
+// pair loops do (core/physics/rhs.hpp); the kernel by value, as sample_list's below, and
+// inlined (a call per particle costs a few percent of a 2D run: measured). The one formula
+// of the drag: the friction's pass and the wall force's pairs (core/measure) use it.
 template <int D>
 struct WallDrag {
   Vec<D> acc = Vec<D>::Zero();
   double power = 0;
+  std::uint32_t hits = 0;
 };
 
-template <int D, class K>
-inline WallDrag<D> wall_drag(const State<D>& s, const K& k, std::size_t a, std::size_t i, double r) {
-  const double ki = s.wall_friction[i];
-  if (ki == 0.0) return {};  // no element, or no fluid in front of it: no normal either
-  const Vec<D> n = s.wall_friction_normal[i];
-  if (n.dot(s.fluid.r[a]) <= s.wall_friction_level[i]) return {};
-  Vec<D> rel = s.fluid.v[a];
-  if (s.has_wall_motion()) rel -= s.wall_motion(i);
-  rel -= rel.dot(n) * n;
-  const double kw = ki * k.w(r);
-  return {-kw * rel, kw * rel.squaredNorm()};
+template <int D, class K, bool kMoving, bool kHeat>
+[[gnu::always_inline]] inline WallDrag<D> wall_drag(const K k, const State<D>& s, const Vec<D>& ra, const Vec<D>& va,
+                                                    const std::uint32_t* idx, std::uint32_t count) {
+  const double support2 = k.support2;
+  const double *wr = flat_data<D>(s.walls.r), *wn = flat_data<D>(s.wall_friction_normal);
+  const double *wk = s.wall_friction.data(), *wl = s.wall_friction_level.data();
+  const double* wm[3] = {nullptr, nullptr, nullptr};  // the walls' own motion, per axis
+  if constexpr (kMoving)
+    for (int d = 0; d < D; ++d) wm[d] = s.walls.extra[s.wall_motion_field + static_cast<std::size_t>(d)].data();
+  const double ra0 = ra[0], ra1 = D > 1 ? ra[1] : 0.0, ra2 = D > 2 ? ra[2] : 0.0;
+  const double va0 = va[0], va1 = D > 1 ? va[1] : 0.0, va2 = D > 2 ? va[2] : 0.0;
+  const std::uint32_t n_vec = (count + 7u) & ~7u;
+  double acc0 = 0, acc1 = 0, acc2 = 0, heat = 0;
+  std::uint32_t hits = 0;
+#pragma omp simd simdlen(8) reduction(+ : acc0, acc1, acc2, heat, hits)
+  for (std::uint32_t q = 0; q < n_vec; ++q) {
+    const auto i = static_cast<std::int32_t>(idx[q]);
+    const double d0 = ra0 - wr[D * i], n0 = wn[D * i];
+    double d1 = 0, d2 = 0, n1 = 0, n2 = 0;
+    if constexpr (D > 1) d1 = ra1 - wr[D * i + 1], n1 = wn[D * i + 1];
+    if constexpr (D > 2) d2 = ra2 - wr[D * i + 2], n2 = wn[D * i + 2];
+    const double r2 = d0 * d0 + d1 * d1 + d2 * d2;
+    const double ki = wk[i];
+    const bool in = (q < count) & (ki != 0.0) & (r2 < support2) & (n0 * ra0 + n1 * ra1 + n2 * ra2 > wl[i]);
+    double rel0 = va0, rel1 = va1, rel2 = va2;
+    if constexpr (kMoving) {
+      rel0 -= wm[0][i];
+      if constexpr (D > 1) rel1 -= wm[1][i];
+      if constexpr (D > 2) rel2 -= wm[2][i];
+    }
+    const double rn = rel0 * n0 + rel1 * n1 + rel2 * n2;
+    rel0 -= rn * n0, rel1 -= rn * n1, rel2 -= rn * n2;
+    const double kw = ki * w_inside(k, std::sqrt(r2));
+    // Selects, not products with a mask: an unset normal may hold anything.
+    acc0 += in ? -kw * rel0 : 0.0;
+    acc1 += in ? -kw * rel1 : 0.0;
+    acc2 += in ? -kw * rel2 : 0.0;
+    if constexpr (kHeat) heat += in ? kw * (rel0 * rel0 + rel1 * rel1 + rel2 * rel2) : 0.0;
+    hits += in ? 1u : 0u;
+  }
+  WallDrag<D> out;
+  out.acc[0] = acc0;
+  if constexpr (D > 1) out.acc[1] = acc1;
+  if constexpr (D > 2) out.acc[2] = acc2;
+  out.power = heat;
+  out.hits = hits;
+  return out;
 }
 
 template <int D>
@@ -144,8 +188,9 @@ class LogLawWallFriction final : public WallFriction<D> {
   // the list, as the pair loops (core/physics/rhs.hpp). d = r_b - r_i, y_b = d . n - depth.
   // The kernel by value: read through a reference, GCC 12 left this loop scalar (measured).
   template <class K>
-  static Samples sample_list(const K k, const ParticleSet<D>& f, const std::uint32_t* idx, std::uint32_t n,
-                             const Vec<D>& ri, const Vec<D>& normal, double depth) {
+  [[gnu::always_inline]] static Samples sample_list(const K k, const ParticleSet<D>& f, const std::uint32_t* idx,
+                                                    std::uint32_t n, const Vec<D>& ri, const Vec<D>& normal,
+                                                    double depth) {
     const double *fr = flat_data<D>(f.r), *fv = flat_data<D>(f.v), *fm = f.m.data(), *frho = f.rho.data();
     const double support2 = k.support2;
     const double ri0 = ri[0], ri1 = D > 1 ? ri[1] : 0.0, ri2 = D > 2 ? ri[2] : 0.0;
@@ -207,16 +252,13 @@ class LogLawWallFriction final : public WallFriction<D> {
         if (listed) {
           const std::uint32_t count = s.wall_fluid.end(ui) - s.wall_fluid.begin(ui);
           sm = sample_list(k, f, padded_indices(s.wall_fluid, ui, scratch), count, ri, normal, depth);
-        } else {
-          s.for_fluid_near(ri, [&](std::uint32_t b) {
-            const double r2 = (f.r[b] - ri).squaredNorm();
-            const double y = (f.r[b] - surface).dot(normal);
-            if (r2 >= k.support2 || y <= 0.0) return;
-            const double wb = f.m[b] / f.rho[b] * k.w(std::sqrt(r2));
-            sm.w += wb;
-            sm.y += wb * y;
-            sm.v += wb * f.v[b];
-          });
+        } else {  // the grid's candidates, padded with the first to whole 8-lane vectors
+          scratch.clear();
+          s.for_fluid_near(ri, [&](std::uint32_t b) { scratch.push_back(b); });
+          const auto count = static_cast<std::uint32_t>(scratch.size());
+          if (count == 0) continue;
+          scratch.resize((count + 7u) & ~7u, scratch[0]);
+          sm = sample_list(k, f, scratch.data(), count, ri, normal, depth);
         }
         if (!(sm.w > 0.0)) continue;
         Vec<D> rel = sm.v / sm.w;
@@ -239,25 +281,18 @@ class LogLawWallFriction final : public WallFriction<D> {
           s.wall_friction_level[s.wall_halo.source[c]] + s.wall_friction_normal[owned + c].dot(s.wall_halo.shift[c]);
   }
 
-  // Pass 2: each fluid particle's drag from the elements within its support, the pair
-  // terms of wall_drag() (the same formula, which wall_force uses pair by pair) in a
-  // branch-free loop over its padded wall list, vectorised as the pair loops are. kMoving:
-  // walls with a motion of their own; kHeat: `energy: thermal` (the drag's power).
+  // Pass 2: each fluid particle's drag from the elements within its support (wall_drag,
+  // over its padded wall list). kMoving: walls with a motion of their own; kHeat: `energy:
+  // thermal` (the drag's power).
   template <class K, bool kMoving, bool kHeat>
   void drag(State<D>& s, const K& k_in) const {
     const K k = k_in;
     // Walls in the pair loops (dbc, mdbc) or repulsive walls: the other list holds none.
     const NeighbourList& list = s.fluid_walls.offset.empty() ? s.fluid_repulsive : s.fluid_walls;
     const auto n = static_cast<long>(s.fluid_owned());
-    const double support2 = k.support2;
-    const double *wr = flat_data<D>(s.walls.r), *wn = flat_data<D>(s.wall_friction_normal);
-    const double *wk = s.wall_friction.data(), *wl = s.wall_friction_level.data();
-    const double* wm[3] = {nullptr, nullptr, nullptr};  // the walls' own motion, per axis
-    if constexpr (kMoving)
-      for (int d = 0; d < D; ++d) wm[d] = s.walls.extra[s.wall_motion_field + static_cast<std::size_t>(d)].data();
     // With the thermal energy equation the work the drag takes from the fluid's motion
-    // relative to the wall is its heat: de_a/dt += sum_i power_ai (wall_drag), so that
-    // kinetic plus thermal energy keeps the balance the pair terms give it.
+    // relative to the wall is its heat: de_a/dt += sum_i power_ai, so that kinetic plus
+    // thermal energy keeps the balance the pair terms give it.
     double* dedt = kHeat ? s.fluid.extra[s.dedt_field].data() : nullptr;
     double max_acc2 = s.max_accel * s.max_accel;
 #pragma omp parallel reduction(max : max_acc2)
@@ -266,47 +301,13 @@ class LogLawWallFriction final : public WallFriction<D> {
 #pragma omp for schedule(static)
       for (long a = 0; a < n; ++a) {
         const auto ua = static_cast<std::size_t>(a);
-        const std::uint32_t count = list.end(ua) - list.begin(ua), n_vec = (count + 7u) & ~7u;
+        const std::uint32_t count = list.end(ua) - list.begin(ua);
         if (count == 0) continue;
-        const std::uint32_t* idx = padded_indices(list, ua, scratch);
-        const Vec<D> ra = s.fluid.r[ua], va = s.fluid.v[ua];
-        const double ra0 = ra[0], ra1 = D > 1 ? ra[1] : 0.0, ra2 = D > 2 ? ra[2] : 0.0;
-        const double va0 = va[0], va1 = D > 1 ? va[1] : 0.0, va2 = D > 2 ? va[2] : 0.0;
-        double acc0 = 0, acc1 = 0, acc2 = 0, heat = 0;
-        std::uint32_t hits = 0;
-#pragma omp simd simdlen(8) reduction(+ : acc0, acc1, acc2, heat, hits)
-        for (std::uint32_t q = 0; q < n_vec; ++q) {
-          const auto i = static_cast<std::int32_t>(idx[q]);
-          const double d0 = ra0 - wr[D * i], n0 = wn[D * i];
-          double d1 = 0, d2 = 0, n1 = 0, n2 = 0;
-          if constexpr (D > 1) d1 = ra1 - wr[D * i + 1], n1 = wn[D * i + 1];
-          if constexpr (D > 2) d2 = ra2 - wr[D * i + 2], n2 = wn[D * i + 2];
-          const double r2 = d0 * d0 + d1 * d1 + d2 * d2;
-          const double ki = wk[i];
-          // k_i = 0: no element, or no fluid in front of it (its normal is not set); in front
-          // of the element's surface only.
-          const bool in = (q < count) & (ki != 0.0) & (r2 < support2) & (n0 * ra0 + n1 * ra1 + n2 * ra2 > wl[i]);
-          double rel0 = va0, rel1 = va1, rel2 = va2;
-          if constexpr (kMoving) {
-            rel0 -= wm[0][i];
-            if constexpr (D > 1) rel1 -= wm[1][i];
-            if constexpr (D > 2) rel2 -= wm[2][i];
-          }
-          const double rn = rel0 * n0 + rel1 * n1 + rel2 * n2;
-          rel0 -= rn * n0, rel1 -= rn * n1, rel2 -= rn * n2;
-          const double kw = ki * w_inside(k, std::sqrt(r2));
-          // Selects, not products with a mask: an unset normal may hold anything.
-          acc0 += in ? -kw * rel0 : 0.0;
-          acc1 += in ? -kw * rel1 : 0.0;
-          acc2 += in ? -kw * rel2 : 0.0;
-          if constexpr (kHeat) heat += in ? kw * (rel0 * rel0 + rel1 * rel1 + rel2 * rel2) : 0.0;
-          hits += in ? 1u : 0u;
-        }
-        if (hits == 0) continue;
-        s.fluid.dvdt[ua][0] += acc0;
-        if constexpr (D > 1) s.fluid.dvdt[ua][1] += acc1;
-        if constexpr (D > 2) s.fluid.dvdt[ua][2] += acc2;
-        if constexpr (kHeat) dedt[ua] += heat;
+        const WallDrag<D> dr = wall_drag<D, K, kMoving, kHeat>(k, s, s.fluid.r[ua], s.fluid.v[ua],
+                                                               padded_indices(list, ua, scratch), count);
+        if (dr.hits == 0) continue;
+        s.fluid.dvdt[ua] += dr.acc;
+        if constexpr (kHeat) dedt[ua] += dr.power;
         max_acc2 = std::max(max_acc2, s.fluid.dvdt[ua].squaredNorm());
       }
     }

@@ -22,9 +22,10 @@ class Verlet final : public Integrator<D> {
   // The leapfrog step does not damp a diffusive term: between Euler steps the mode that
   // flips sign every step grows at the rate the term should damp it (configs/sweeps/
   // diffusion_stability.yaml: Fourtakas' delta = 0.15 fails within 0.006 s at 40).
-  std::string failure_hint() const override {
-    return "; with verlet, diffusive terms (density diffusion, viscosity) grow between its Euler steps where "
-           "they should damp: a smaller integrator.euler_every (it is " +
+  std::string failure_hint(const std::string& diffusive_terms) const override {
+    if (diffusive_terms.empty()) return {};
+    return "; with verlet, diffusive terms (here " + diffusive_terms +
+           ") grow between its Euler steps where they should damp: a smaller integrator.euler_every (it is " +
            std::to_string(euler_every_) + ") or integrator: symplectic";
   }
 
