@@ -268,7 +268,7 @@ def fronts(args, md):
 def thesis_tables(args, md):
     d = read_thesis_fronts(args)
     rows, probe_times = [], []  # probe_times: (x (m), thesis' t, our arrival (s))
-    no_worse, missed = [], []  # missed: (case, alpha, t, its error, ours) where ours is the larger
+    no_worse, missed = [], []  # missed: (case, alpha, t, x_exp, its error, ours) where ours is the larger
     sq = ref(args, "martin_moyce_1952_square.csv")
     mm_g1 = [100 * 0.114 * np.interp(t * math.sqrt(G / 0.114), sq["T"], sq["Z"]) for t in (0.1, 0.2)]
     for case, alpha, t, x_exp, x_th in d:
@@ -281,7 +281,7 @@ def thesis_tables(args, md):
         ok = abs(e_us) <= abs(e_th) + 1e-9
         no_worse.append(ok)
         if not ok:
-            missed.append((case, alpha, t, e_th, e_us))
+            missed.append((case, alpha, t, x_exp, e_th, e_us))
         rows.append(f"| {case} | {alpha:g} | {t:g} | {x_exp:g} | {x_th:g} | {e_th:+.1f}% | {x_sph:.1f} | "
                     f"{e_us:+.1f}% | {'yes' if ok else 'no'} |")
         if case == "lobovsky_h300":
@@ -1240,17 +1240,16 @@ def thesis_best(th, spread):
     """The Targets table's last cell for the thesis' tables; spread: data_spread()."""
     if not th["missed"]:
         return ""
-    its = [abs(e) for _, _, _, e, _ in th["missed"]]
+    its = [abs(e_th) for *_, e_th, _ in th["missed"]]
     g1 = [m for m in th["missed"] if m[0] == "cruchaga_g1" and abs(m[2] - 0.2) < 1e-9]
     text = ("larger at " + "; ".join(f"{c} t = {t:g} s, alpha {a:g} (ours {e:+.1f}%, its {e_th:+.1f}%)"
-                                     for c, a, t, e_th, e in th["missed"])
+                                     for c, a, t, _, e_th, e in th["missed"])
             + f". At those times 2D-SPHysics' error is {min(its):.1f}-{max(its):.1f}%, inside the experiments' "
             f"own spread (Koshizuka & Oka's 2:1 column and Martin & Moyce's differ by up to {100 * spread:.0f}%)")
     if g1:
-        text += (f"; at cruchaga_g1, 0.2 s the thesis' experiment (29 cm) is behind Martin & Moyce's square "
+        text += (f"; at cruchaga_g1, 0.2 s the thesis' experiment ({g1[0][3]:g} cm) is behind Martin & Moyce's square "
                  f"column scaled to it ({th['g1_scaled'][1]:.1f} cm), which our front follows")
     return text
-
 
 
 def main():
@@ -1317,6 +1316,7 @@ def main():
         sm = summary(args, run.name)
         runs.append(f"| {run.name} | {run.about} | {sm['fluid_particles']} | {sm['steps']} | "
                     f"{sm['wall_seconds']:.0f} | {sm['status']} |")
+    worst_front = max(fr["worst"].values())
     targets = [
         "## Targets",
         "",
@@ -1325,9 +1325,9 @@ def main():
         "",
         "| target | result | met | where missed: the best reached, and what limits it |",
         "|---|---|---|---|",
-        f"| fronts within 10% of each data set over its record | worst {max(fr['worst'].values()):.1f}% "
+        f"| fronts within 10% of each data set over its record | worst {worst_front:.1f}% "
         f"({', '.join(f'{k}: {v:.1f}%' for k, v in fr['worst'].items())}) | "
-        f"{'yes' if max(fr['worst'].values()) <= 10 else 'no'} | {fronts_best(fr, res_worst, res_n)} |",
+        f"{'yes' if worst_front <= 10 else 'no'} | {fronts_best(fr, res_worst, res_n)} |",
         f"| the thesis' tables: our error no larger than its SPHysics error | {th['n']} of {th['total']} times "
         f"| {'yes' if th['n'] == th['total'] else 'no'} | {thesis_best(th, data_spread(args))} |",
         f"| Lobovsky sensor 2: peak time within 5% of the median's | {lob[2]:+.1f}% | {'yes' if lob[0] else 'no'} "
