@@ -12,6 +12,7 @@ add_library(sph_core SHARED
   io/run_summary.cpp
   io/checkpoint.cpp
   io/append_file.cpp
+  io/partial_file.cpp
   io/point_file.cpp
   scene/scene.cpp
   scene/shapes.cpp

@@ -106,3 +106,15 @@ sph_sweep_test(test_causes causes reliability)
 add_test(NAME test_sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_sweep.sh $<TARGET_FILE:sph> ${PROJECT_SOURCE_DIR}
                                  ${CMAKE_CURRENT_BINARY_DIR}/sweep)
 set_tests_properties(test_sweep PROPERTIES LABELS reliability TIMEOUT 900)
+
+# Every scene in configs/ and every validation run through `sph check`, whose tank check
+# needs every wall row on its face (tests/test_scene_walls.py).
+add_test(NAME test_scene_walls COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_scene_walls.py
+                                       $<TARGET_FILE:sph> ${PROJECT_SOURCE_DIR})
+set_tests_properties(test_scene_walls PROPERTIES LABELS reliability TIMEOUT 300)
+
+# The red-team cases (tests/redteam/*.case, docs/reliability.md): hostile and careless
+# input over every input path, each with its exit code and message.
+add_test(NAME test_redteam COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/redteam/run.sh $<TARGET_FILE:sph> ${PROJECT_SOURCE_DIR}
+                                   ${CMAKE_CURRENT_BINARY_DIR}/redteam)
+set_tests_properties(test_redteam PROPERTIES LABELS reliability TIMEOUT 600)

@@ -9,9 +9,11 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <doctest/doctest.h>
+#include <fmt/format.h>
 
 #include <yaml-cpp/yaml.h>
 #include "plugins/diffusion/density_diffusion.hpp"
@@ -1025,7 +1027,7 @@ TEST_CASE("fluid blocks the tank or dx cannot hold are refused; the walls carve 
     const auto issues = issues_of(text);
     REQUIRE(issues.size() == 1);
     CHECK(issues[0].path == "geometry.fluid_blocks[0]");
-    CHECK(contains(issues[0].message, "wholly inside the tank's walls"));
+    CHECK(contains(issues[0].message, "wholly beyond the tank's wall surface"));
   }
   SUBCASE("a block thinner than dx") {
     const auto issues = issues_of(with_line("      max: [0.3, 0.6]", "      max: [0.3, 0.05]"));
@@ -1050,6 +1052,17 @@ TEST_CASE("fluid blocks the tank or dx cannot hold are refused; the walls carve 
     CHECK(sim.state().fluid.size() == all - rows);
     for (const Vec<2>& x : sim.state().fluid.r) CHECK(x[0] >= 0.03 - 1e-12);
   }
+  SUBCASE("a block past the tank's walls loses everything beyond the wall surface, however far") {
+    // x from -0.6 (far behind the left wall's two rows) to 0.3: every column left of the
+    // surface at x = 0.03 goes, not only those within the walls' band; none stays outside.
+    const std::string text = with_line("    - min: [0.03, 0.03]", "    - min: [-0.6, 0.03]");
+    const Scene s = load_scene_text(text, "test.yaml");
+    const std::size_t rows = 20, beyond = 21;  // x = -0.6 ... 0.0 in steps of dx
+    CHECK(s.fluid_blocks[0].carved == rows * beyond);
+    Simulation<2> sim(s);
+    CHECK(sim.state().fluid.size() == lattice_points<2>(s.fluid_blocks[0].box, s.dx, s.lattice).size() - rows * beyond);
+    for (const Vec<2>& x : sim.state().fluid.r) CHECK(x[0] >= 0.03 - 1e-12);
+  }
   SUBCASE("a dx so small that the particles would not fit in memory") {
     const std::string text = with_line("dx: 0.03", "dx: 0.00003");  // about 1.1e9 particles
     const auto issues = issues_of(text);
@@ -1070,4 +1083,106 @@ TEST_CASE("fluid blocks the tank or dx cannot hold are refused; the walls carve 
     // Large enough: accepted.
     CHECK_NOTHROW(load_scene_text(kScene + "domain:\n  min: [-0.1, -0.1]\n  max: [1.2, 2.0]\n", "test.yaml"));
   }
+}
+
+// ---- the tank's wall rows, whatever dx is -------------------------------------------
+
+TEST_CASE("every wall row of a tank stands on its face, whatever dx is") {
+  struct Case {
+    const char* what;
+    double x0, x1, y1, dx;
+    const char* lattice;
+    int layers, dim;
+  };
+  // Extents that are not whole numbers of rows, and one that floating point makes 285.99999 dx.
+  const Case cases[] = {
+      {"Lobovsky's gate tank at H/100: 537.67 dx", -0.0015, 1.6115, 0, 0.003, "cubic", 2, 2},
+      {"DualSPHysics' 4.004 m at 0.014 m, one row", 0.0, 4.004, 0, 0.014, "cubic", 1, 2},
+      {"a bcc tank 132.5 dx long (its far wall on the centre sublattice)", 0.015, 3.99, 0, 0.03, "bcc", 2, 2},
+      {"a bcc tank 10.3 dx long, three rows", 0.0, 0.309, 0, 0.03, "bcc", 3, 2},
+      {"3D, both side axes off the lattice", 0.0, 0.413, 0.217, 0.02, "cubic", 2, 3},
+  };
+  for (const Case& c : cases) {
+    CAPTURE(c.what);
+    Box tank;
+    tank.min = {c.x0, c.x0, c.x0};
+    tank.max = {c.x1, c.dim == 3 ? c.y1 : 0.5, 0.5};
+    const double row = row_spacing(c.dx, c.lattice);
+    auto check = [&](auto walls, auto dim_tag) {
+      constexpr int D = decltype(dim_tag)::value;
+      const std::array<bool, 3> none{false, false, false};
+      CHECK(tank_row_problems<D>(tank, c.layers, c.dx, c.lattice, none, walls).empty());
+      // The far wall's rows: at x1, x1 + row', ... with row' within 1/(2n) of a row.
+      std::vector<double> xs;
+      for (const auto& x : walls)
+        if (x[0] > c.x1 - 1e-9 * c.dx) xs.push_back(x[0]);
+      std::sort(xs.begin(), xs.end());
+      xs.erase(std::unique(xs.begin(), xs.end(), [&](double a, double b) { return b - a < 1e-9 * c.dx; }), xs.end());
+      REQUIRE(xs.size() == static_cast<std::size_t>(c.layers));
+      CHECK(xs.front() == doctest::Approx(c.x1).epsilon(1e-12));
+      const double n = std::round((c.x1 - c.x0) / row);
+      if (c.layers > 1) CHECK(std::abs((xs[1] - xs[0]) / row - 1) <= 0.5 / n + 1e-12);
+      // No two wall particles closer than the lattice allows (the far corner is not doubled).
+      const double nearest = c.lattice == std::string("bcc") ? c.dx * std::sqrt(D == 2 ? 0.5 : 0.75) : c.dx;
+      for (std::size_t i = 0; i < walls.size(); ++i)
+        for (std::size_t j = i + 1; j < walls.size(); ++j)
+          if ((walls[i] - walls[j]).norm() < 0.9 * nearest * (1 - 0.5 / n)) FAIL("two wall particles coincide");
+      // The checker itself: the far wall without its outer row is reported.
+      if (c.layers > 1) {
+        auto cut = walls;
+        std::erase_if(cut, [&](const auto& x) { return x[0] > xs.back() - 1e-9 * c.dx; });
+        CHECK(!tank_row_problems<D>(tank, c.layers, c.dx, c.lattice, none, cut).empty());
+      }
+    };
+    if (c.dim == 2)
+      check(tank_wall_points<2>(tank, c.layers, c.dx, c.lattice), std::integral_constant<int, 2>{});
+    else
+      check(tank_wall_points<3>(tank, c.layers, c.dx, c.lattice), std::integral_constant<int, 3>{});
+  }
+  // A tank a whole number of rows long keeps the lattice's columns exactly (bitwise: dx).
+  Box whole;
+  whole.min = {0.0, 0.0, 0};
+  whole.max = {0.6, 0.6, 0};
+  CHECK(tank_column_spacing(whole, 0, 0.01, "cubic") == 0.01);
+  whole.max = {4.004, 3.0, 0};
+  CHECK(tank_column_spacing(whole, 0, 0.014, "cubic") == 0.014);
+}
+
+// ---- what a YAML parser lets through, and names and counts a run cannot use ----------
+
+TEST_CASE("a key given twice in one mapping is refused, naming both lines") {
+  const std::string text = kScene + "dx: 0.02\n";  // an override appended at the end
+  const auto issues = issues_of(text);
+  REQUIRE(issues.size() == 1);
+  CHECK(issues[0].path == "dx");
+  CHECK(issues[0].line == line_of(text, "dx: 0.02"));
+  CHECK(contains(issues[0].message, fmt::format("first at line {}", line_of(text, "dx: 0.03"))));
+  // Nested too.
+  const auto nested = issues_of(with_line("  rho0: 1000", "  rho0: 1000\n  rho0: 998"));
+  REQUIRE(nested.size() == 1);
+  CHECK(nested[0].path == "fluid.rho0");
+}
+
+TEST_CASE("a scene name that would leave results/ or make an odd folder is refused") {
+  for (const char* name : {"../../x", "a/b", "..", "-rf", "with space", "tab\\there"}) {
+    CAPTURE(name);
+    const auto issues = issues_of(with_line("name: test_scene", fmt::format("name: \"{}\"", name)));
+    REQUIRE(issues.size() == 1);
+    CHECK(issues[0].path == "name");
+    CHECK(contains(issues[0].message, "results folder"));
+  }
+  CHECK_NOTHROW(load_scene_text(with_line("name: test_scene", "name: run-2.b_3"), "test.yaml"));
+}
+
+TEST_CASE("output intervals that would make more rows, frames or checkpoints than a run can use are refused") {
+  const std::string text = with_line("  interval: 0.05", "  interval: 0.05\n  series_interval: 1e-20");
+  const auto issues = issues_of(text);
+  REQUIRE(issues.size() == 1);
+  CHECK(issues[0].path == "output.series_interval");
+  CHECK(issues[0].line == line_of(text, "series_interval"));
+  CHECK(contains(issues[0].message, "1e+19 rows"));
+  CHECK(contains(issues[0].message, "at least 1e-07 s"));
+  const auto frames = issues_of(with_line("  interval: 0.05", "  interval: 1e-9"));
+  REQUIRE(frames.size() == 1);
+  CHECK(frames[0].path == "output.interval");
 }

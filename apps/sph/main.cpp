@@ -155,7 +155,15 @@ int main(int argc, char** argv) {
     if (!resume_dir.empty()) scene_file = (std::filesystem::path(resume_dir) / "scene.resolved.yaml").string();
     const sph::Scene scene = sph::load_scene(scene_file, sets);
     if (*check) {
-      fmt::print("# {} is valid. Resolved scene (defaults filled in):\n{}", scene_file, scene.resolved_text());
+      // The tank's walls as the run builds them: every row on its face (docs/scenes.md).
+      if (const auto problems = sph::tank_row_problems(scene); !problems.empty()) {
+        fmt::print(stderr, "error: {}: geometry.tank: the walls are not built as the scene gives them:\n  {}\n",
+                   scene_file, fmt::join(problems, "\n  "));
+        return sph::kExitSceneError;
+      }
+      fmt::print("# {} is valid; the tank's walls have every row on their faces. Resolved scene (defaults filled "
+                 "in):\n{}",
+                 scene_file, scene.resolved_text());
       return 0;
     }
     sph::RunOptions opt;
@@ -164,7 +172,8 @@ int main(int argc, char** argv) {
     opt.resume = !resume_dir.empty();
     const int code = sph::run_scene(scene, opt);
     const std::string dir = opt.output_dir.empty() ? scene.output_directory : opt.output_dir.string();
-    if (code == sph::kExitOk || code == sph::kExitRuntimeFailure || code == sph::kExitInterrupted) {
+    if ((code == sph::kExitOk || code == sph::kExitRuntimeFailure || code == sph::kExitInterrupted) &&
+        std::filesystem::exists(std::filesystem::path(dir) / "summary.json")) {
       fmt::print(
           "\nResults in {0}/\n  summary.json        run summary (status, steps, particle-steps/s, provenance)\n"
           "  series.csv          time series: energies, front, mean pressures, particles out\n"
@@ -177,6 +186,10 @@ int main(int argc, char** argv) {
   } catch (const sph::SceneError& e) {
     fmt::print(stderr, "error: the scene cannot be run:\n{}\n", e.what());
     return sph::kExitSceneError;
+  } catch (const std::bad_alloc&) {
+    fmt::print(stderr, "error: out of memory before the run started (reading the scene or its files): free memory, "
+                       "or lift `ulimit -v`\n");
+    return sph::kExitRuntimeFailure;
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return sph::kExitRuntimeFailure;

@@ -70,6 +70,7 @@ def spheric_2d_sets(dx):
     return [
         f"dx={dx:.10g}",
         f"geometry.tank.min={fmt_vec([-half, -half])}",
+        f"geometry.tank.max={fmt_vec([3.22 + half, 1.0])}",
         f"geometry.fluid_blocks[0].min={fmt_vec([2.0 + half, half])}",
         f"geometry.fluid_blocks[0].max={fmt_vec([3.22 - half, 0.54 - half])}",
         f"geometry.solids[0].min={fmt_vec([0.6645 + half, half])}",

@@ -1,5 +1,6 @@
 #include "core/config/yaml_schema.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -370,6 +371,47 @@ YAML::Node validate_plugin(const YAML::Node& in, const std::string& slot, const 
                            const ValidationContext& ctx, std::vector<SceneIssue>& out) {
   Walker w{ctx, out};
   return w.walk_plugin(in, slot, path, in.Mark());
+}
+
+namespace {
+
+// `budget`: nodes left to visit; aliases can make a small file a tree of 2^n nodes.
+void find_duplicates(const YAML::Node& node, const std::string& path, const std::string& file, int depth,
+                     long& budget, std::vector<SceneIssue>& out) {
+  if (depth > 64 || --budget < 0) return;
+  if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i)
+      find_duplicates(node[i], fmt::format("{}[{}]", path, i), file, depth + 1, budget, out);
+    return;
+  }
+  if (!node.IsMap()) return;
+  std::vector<std::pair<std::string, YAML::Mark>> seen;
+  for (const auto& kv : node) {
+    const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : std::string();
+    const std::string here = path.empty() ? key : path + "." + key;
+    if (kv.first.IsScalar()) {
+      const auto first = std::find_if(seen.begin(), seen.end(), [&](const auto& p) { return p.first == key; });
+      if (first != seen.end()) {
+        const YAML::Mark m = kv.first.Mark();
+        out.push_back(SceneIssue{file, m.line + 1, m.column + 1, here,
+                                 fmt::format("key '{}' is given twice in one mapping (first at line {}): the later "
+                                             "value would be ignored; keep one",
+                                             key, first->second.line + 1)});
+      } else {
+        seen.emplace_back(key, kv.first.Mark());
+      }
+    }
+    find_duplicates(kv.second, here, file, depth + 1, budget, out);
+  }
+}
+
+}  // namespace
+
+std::vector<SceneIssue> duplicate_keys(const YAML::Node& root, const std::string& file) {
+  std::vector<SceneIssue> out;
+  long budget = 1000000;
+  find_duplicates(root, "", file, 0, budget, out);
+  return out;
 }
 
 }  // namespace sph

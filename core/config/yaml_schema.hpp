@@ -30,4 +30,9 @@ YAML::Node validate_tree(const YAML::Node& in, const std::vector<Field>& keys, c
 YAML::Node validate_plugin(const YAML::Node& in, const std::string& slot, const std::string& path,
                            const ValidationContext& ctx, std::vector<SceneIssue>& out);
 
+// Every key given twice in one mapping anywhere under `root`: yaml-cpp keeps the first
+// value and drops the later one without a word, so an override appended at the end of a
+// file would do nothing. One issue per repeat, located at it, naming the first's line.
+std::vector<SceneIssue> duplicate_keys(const YAML::Node& root, const std::string& file);
+
 }  // namespace sph

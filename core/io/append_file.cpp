@@ -47,9 +47,12 @@ void AppendFile::flush() {
     const ssize_t n = ::write(fd_, buffer_.data() + done, buffer_.size() - done);
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) {
-      buffer_.erase(0, done);
-      written_ += static_cast<long long>(done);
-      throw OutputError(fmt::format("cannot write {}: {}", path_.string(), std::strerror(errno)));
+      // Cut a partly written row back off (disk full, file size limit): the file ends
+      // with its last whole flush; the rows stay buffered for a later flush or discard().
+      const int err = n < 0 ? errno : ENOSPC;
+      if (done > 0 && ::ftruncate(fd_, static_cast<off_t>(written_)) == 0)
+        ::lseek(fd_, static_cast<off_t>(written_), SEEK_SET);
+      throw OutputError(fmt::format("cannot write {}: {}", path_.string(), std::strerror(err)));
     }
     done += static_cast<std::size_t>(n);
   }

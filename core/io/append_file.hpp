@@ -19,9 +19,11 @@ class AppendFile {
   // belong to it).
   void open(const std::filesystem::path& path, long long keep_bytes = -1);
   void append(const std::string& text) { buffer_ += text; }
-  // Writes the buffered lines; throws std::runtime_error if the disk refuses them.
+  // Writes the buffered lines; throws OutputError if the disk refuses them, leaving the
+  // file as the last whole flush left it.
   void flush();
   std::size_t buffered() const { return buffer_.size(); }
+  void discard() { buffer_.clear(); }  // rows that cannot be written (after flush threw)
   long long size() const { return written_; }  // bytes on disk after the last flush
 
  private:

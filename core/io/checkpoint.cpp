@@ -4,12 +4,14 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 
 #include <fmt/format.h>
 
 #include "core/config/errors.hpp"
+#include "core/io/partial_file.hpp"
 
 namespace sph::io {
 
@@ -34,7 +36,8 @@ void write_checkpoint(const std::filesystem::path& path, int dimension, const st
   head.put<std::uint64_t>(payload.size());
   ByteWriter tail;
   tail.put<std::uint64_t>(fnv1a(payload));
-  const std::string tmp = path.string() + ".tmp";
+  PartialFile partial(path.string() + ".tmp");
+  const std::string& tmp = partial.path();
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw OutputError(fmt::format("cannot write the checkpoint {}: {}", tmp, std::strerror(errno)));
   auto write_all = [&](const std::string& s) {
@@ -50,11 +53,9 @@ void write_checkpoint(const std::filesystem::path& path, int dimension, const st
   const bool ok = write_all(head.bytes()) && write_all(payload) && write_all(tail.bytes()) && ::fsync(fd) == 0;
   const int err = errno;
   ::close(fd);
-  if (!ok) {
-    std::filesystem::remove(tmp);
-    throw OutputError(fmt::format("cannot write the checkpoint {}: {}", tmp, std::strerror(err)));
-  }
+  if (!ok) throw OutputError(fmt::format("cannot write the checkpoint {}: {}", tmp, std::strerror(err)));
   std::filesystem::rename(tmp, path);
+  partial.commit();
 }
 
 std::optional<std::string> read_checkpoint(const std::filesystem::path& path, int dimension, std::string& why) {

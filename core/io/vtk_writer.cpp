@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "core/config/errors.hpp"
+#include "core/io/partial_file.hpp"
 
 namespace sph::io {
 
@@ -19,14 +20,16 @@ struct Block {
 }  // namespace
 
 void write_text_atomic(const std::filesystem::path& path, const std::string& text) {
-  const auto tmp = path.string() + ".tmp";
+  PartialFile tmp(path.string() + ".tmp");
   {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw OutputError(fmt::format("cannot write {}", tmp));
+    std::ofstream out(tmp.path(), std::ios::binary | std::ios::trunc);
+    if (!out) throw OutputError(fmt::format("cannot write {}", tmp.path()));
     out << text;
-    if (!out) throw OutputError(fmt::format("write to {} failed", tmp));
+    out.flush();
+    if (!out) throw OutputError(fmt::format("write to {} failed (disk full or file size limit)", tmp.path()));
   }
-  std::filesystem::rename(tmp, path);
+  std::filesystem::rename(tmp.path(), path);
+  tmp.commit();
 }
 
 void write_vtu(const std::filesystem::path& path, const Frame& frame) {
@@ -65,10 +68,10 @@ void write_vtu(const std::filesystem::path& path, const Frame& frame) {
   array("UInt8", "types", 1, types.data(), n);
   xml += "</Cells>\n</Piece>\n</UnstructuredGrid>\n<AppendedData encoding=\"raw\">\n_";
 
-  const auto tmp = path.string() + ".tmp";
+  PartialFile tmp(path.string() + ".tmp");
   {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw OutputError(fmt::format("cannot write {}", tmp));
+    std::ofstream out(tmp.path(), std::ios::binary | std::ios::trunc);
+    if (!out) throw OutputError(fmt::format("cannot write {}", tmp.path()));
     out.write(xml.data(), static_cast<std::streamsize>(xml.size()));
     for (const auto& b : blocks) {
       out.write(reinterpret_cast<const char*>(&b.bytes), sizeof(b.bytes));
@@ -76,9 +79,11 @@ void write_vtu(const std::filesystem::path& path, const Frame& frame) {
     }
     const std::string tail = "\n</AppendedData>\n</VTKFile>\n";
     out.write(tail.data(), static_cast<std::streamsize>(tail.size()));
-    if (!out) throw OutputError(fmt::format("write to {} failed", tmp));
+    out.flush();
+    if (!out) throw OutputError(fmt::format("write to {} failed (disk full or file size limit)", tmp.path()));
   }
-  std::filesystem::rename(tmp, path);
+  std::filesystem::rename(tmp.path(), path);
+  tmp.commit();
 }
 
 void PvdIndex::add(double time, const std::string& relative_file) {

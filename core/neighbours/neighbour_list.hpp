@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <new>
 #include <vector>
 
 #include "core/config/errors.hpp"
@@ -172,7 +173,7 @@ void build_neighbour_list(const CellGrid<D>& grid, const VecArray<D>& query, std
     for (const auto& rg : grid.ranges(query[static_cast<std::size_t>(i)], cells)) c += rg.end - rg.begin;
     return c;
   };
-  bool disagree = false, too_far = false;
+  bool disagree = false, too_far = false, no_memory = false;
 #ifdef SPH_LISTS_AVX512
   // 16 candidates at a time (core/neighbours/within_avx512.hpp), straight into the entries;
   // periodic halos (mapped sets) and 1D take the portable passes.
@@ -227,10 +228,14 @@ void build_neighbour_list(const CellGrid<D>& grid, const VecArray<D>& query, std
 #pragma omp single
     {
       for (std::size_t i = 0; i < nquery; ++i) out.offset[i + 1] += out.offset[i];
-      if (out.relative)
-        size_entries(out.delta, out.offset[nquery]);
-      else
-        size_entries(out.index, out.offset[nquery]);
+      try {  // an exception cannot leave the parallel region: thrown after it
+        if (out.relative)
+          size_entries(out.delta, out.offset[nquery]);
+        else
+          size_entries(out.index, out.offset[nquery]);
+      } catch (const std::bad_alloc&) {
+        no_memory = true;
+      }
     }
     // Writes every query's entries; false if a relative one does not fit in 2 bytes.
     auto write = [&](bool relative) {
@@ -247,7 +252,15 @@ void build_neighbour_list(const CellGrid<D>& grid, const VecArray<D>& query, std
         }
 #endif
         const std::size_t c = candidates(i);
-        if (scratch.size() < c + 1) scratch.resize(2 * c + 1);
+        if (scratch.size() < c + 1) {
+          try {
+            scratch.resize(2 * c + 1);
+          } catch (const std::bad_alloc&) {
+#pragma omp atomic write
+            no_memory = true;
+            continue;
+          }
+        }
         const std::uint32_t kept = compact(i, scratch.data());
         const std::uint32_t at = out.offset[static_cast<std::size_t>(i)];
         if (kept != out.offset[static_cast<std::size_t>(i) + 1] - at) {
@@ -270,22 +283,28 @@ void build_neighbour_list(const CellGrid<D>& grid, const VecArray<D>& query, std
 #endif
       return fits;
     };
-    if (!write(out.relative)) {
+    // no_memory is set before the single's barrier: every thread takes the same branch.
+    if (!no_memory && !write(out.relative)) {
 #pragma omp atomic write
       too_far = true;
     }
 #pragma omp barrier
-    if (too_far) {  // some pair too far apart in the order: every list absolute
+    if (too_far && !no_memory) {  // some pair too far apart in the order: every list absolute
 #pragma omp single
       {
         std::vector<std::int16_t>().swap(out.delta);
         out.relative = false;
         out.absolute_builds = NeighbourList::kRetryRelative;
-        size_entries(out.index, out.offset[nquery]);
+        try {
+          size_entries(out.index, out.offset[nquery]);
+        } catch (const std::bad_alloc&) {
+          no_memory = true;
+        }
       }
-      write(false);
+      if (!no_memory) write(false);
     }
   }
+  if (no_memory) throw std::bad_alloc();
   if (disagree)
     throw RuntimeFailure("neighbour list: the counting and writing passes disagree on a distance (internal error)");
 }

@@ -1,5 +1,7 @@
 #include "core/scene/scene.hpp"
 
+#include <sys/resource.h>
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -520,8 +522,15 @@ void check_geometry_in(Scene& s, const YAML::Node& raw, const std::string& label
     const double neighbours = D == 2 ? M_PI * q * q : 4.0 / 3.0 * M_PI * q * q * q;
     const double per_particle = (D == 2 ? 124.0 : 156.0) + 16.0 * D + 4.0 * neighbours;
     const double bytes = particles * per_particle;
+    s.estimated_particles = particles;
+    s.estimated_bytes = bytes;
     double limit = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
     std::string limit_name = "this machine's memory";
+    if (struct rlimit as {}; getrlimit(RLIMIT_AS, &as) == 0 && as.rlim_cur != RLIM_INFINITY &&
+                             static_cast<double>(as.rlim_cur) < limit) {
+      limit = static_cast<double>(as.rlim_cur);
+      limit_name = "this process's address-space limit (ulimit -v)";
+    }
     if (const char* cap = std::getenv("SPH_MEMORY_LIMIT_MB")) {
       limit = std::atof(cap) * 1024.0 * 1024.0;
       limit_name = "SPH_MEMORY_LIMIT_MB";
@@ -544,6 +553,25 @@ void check_geometry_in(Scene& s, const YAML::Node& raw, const std::string& label
       return;
     }
   }
+  // Side walls a whole number of rows apart keep the lattice's columns; others get their
+  // columns spaced to fit (tank_column_spacing), which the check says with the nearest
+  // extents that would not need it.
+  if (s.has_tank)
+    for (int d = 0; d < up; ++d) {
+      if (s.periodic[static_cast<std::size_t>(d)]) continue;
+      const double step = tank_column_spacing(s.tank, d, s.dx, s.lattice);
+      if (step == s.dx) continue;
+      const double extent = s.tank.max[d] - s.tank.min[d];
+      const double below = std::max(1.0, std::floor(extent / row)) * row, above = std::ceil(extent / row) * row;
+      const YAML::Node at = raw["geometry"]["tank"]["max"];
+      spdlog::info(
+          "{}:{}: geometry.tank: along {} the inner wall rows {} and {} m are {:.6g} rows of {} m apart, not a whole "
+          "number: the walls' columns are spaced {:.8g} m ({:.6g} dx) so that both side walls keep {} rows on their "
+          "faces; for columns dx apart make max {:.10g} or {:.10g} m",
+          label, at.IsDefined() && at.Mark().line >= 0 ? at.Mark().line + 1 : 0, axis_name[d], s.tank.min[d],
+          s.tank.max[d], extent / row, row, step, step / s.dx, s.tank_layers, s.tank.min[d] + below,
+          s.tank.min[d] + above);
+    }
   for (std::size_t i = 0; i < s.fluid_blocks.size(); ++i) {
     FluidBlock& fb = s.fluid_blocks[i];
     const Box& b = fb.box;
@@ -585,15 +613,14 @@ void check_geometry_in(Scene& s, const YAML::Node& raw, const std::string& label
     if (carved == pts.size())
       issues.push_back(issue_at(
           label, at, path,
-          fmt::format("the fluid {} lies wholly inside the tank's walls (beyond their surface, half a row inside "
-                      "the inner wall rows {}){}: move it into the tank",
+          fmt::format("the fluid {} lies wholly beyond the tank's wall surface (half a row inside the inner wall "
+                      "rows {}){}: move it into the tank",
                       fmt_box(b), s.has_tank ? fmt_box(s.tank) : std::string("(no tank)"),
                       s.solids.empty() ? "" : " or within the surfaces of geometry.solids")));
     else if (carved > 0)
-      spdlog::info(
-          "{}:{}: {}: solids overlap the fluid: {} of its {} particles lie within a solid's surface and "
-          "are carved away",
-          label, at.IsDefined() && at.Mark().line >= 0 ? at.Mark().line + 1 : 0, path, carved, pts.size());
+      spdlog::info("{}:{}: {}: {} of its {} particles lie beyond the tank's wall surface{} and are carved away",
+                   label, at.IsDefined() && at.Mark().line >= 0 ? at.Mark().line + 1 : 0, path, carved, pts.size(),
+                   s.solids.empty() ? "" : " or within a solid's surface");
   }
   for (std::size_t i = 0; i < s.solids.size(); ++i) {
     const Solid& so = s.solids[i];
@@ -637,6 +664,81 @@ void check_geometry_in(Scene& s, const YAML::Node& raw, const std::string& label
                     "make the domain at least that large, or leave the key out for the default",
                     fmt_box(s.domain), s.has_tank ? "the tank's walls and the fluid," : "the fluid,", fmt_box(need),
                     fmt::join(short_axes, ", "))));
+}
+
+// Probes, gauges and force boxes that can never read anything (outside the domain, deep
+// in a wall or a solid, a box with no wall particle): warned at the check, by name, since
+// they would write NaN or 0 for the whole run. "Deep": beyond 2h, the support of every
+// kernel but the Gaussian's, past the wall surface.
+template <int D>
+void warn_measurements_in(const Scene& s, const std::string& label) {
+  const double row = row_spacing(s.dx, s.lattice), reach = 2.0 * s.h, tol = 1e-9 * s.dx;
+  const int up = D - 1;
+  auto vec = [](const std::array<double, 3>& a) {
+    Vec<D> v;
+    for (int d = 0; d < D; ++d) v[d] = a[static_cast<std::size_t>(d)];
+    return v;
+  };
+  auto text = [](const Vec<D>& x) { return fmt::format("({:.6g})", fmt::join(x.data(), x.data() + D, ", ")); };
+  // How far x lies beyond the tank's wall surface (0 inside); `columns`: the side walls only.
+  auto beyond_tank = [&](const Vec<D>& x, bool columns) {
+    double depth = 0;
+    if (!s.has_tank) return depth;
+    for (int d = 0; d < D; ++d) {
+      if (s.periodic[static_cast<std::size_t>(d)] || (columns && d == up)) continue;
+      depth = std::max(depth, s.tank.min[d] + 0.5 * row - x[d]);
+      if (d < up) depth = std::max(depth, x[d] - (s.tank.max[d] - 0.5 * row));
+    }
+    return depth;
+  };
+  // Where x cannot read anything, in words; "" where it can.
+  auto unreadable = [&](const Vec<D>& x, bool columns) -> std::string {
+    for (int d = 0; d < D; ++d)
+      if ((!columns || d < up) && (x[d] < s.domain.min[d] - tol || x[d] > s.domain.max[d] + tol))
+        return fmt::format("lies outside the domain [{:.6g}] to [{:.6g}]",
+                           fmt::join(s.domain.min.begin(), s.domain.min.begin() + D, ", "),
+                           fmt::join(s.domain.max.begin(), s.domain.max.begin() + D, ", "));
+    if (const double depth = beyond_tank(x, columns); depth > reach)
+      return fmt::format("lies {:.4g} m beyond the tank's wall surface, more than 2h = {:.4g} m: no fluid reaches it",
+                         depth, reach);
+    for (std::size_t k = 0; k < s.solids.size() && !columns; ++k) {
+      const Shape& sh = s.solids[k].shape;
+      if (sh.kind == ShapeKind::file || s.solids[k].moves() || !in_solid<D>(sh, row, x)) continue;
+      if (const double depth = to_surface<D>(sh, row, x).norm(); depth > reach)
+        return fmt::format("lies {:.4g} m inside geometry.solids[{}], more than 2h = {:.4g} m: no fluid reaches it",
+                           depth, k, reach);
+    }
+    return "";
+  };
+  const MeasurementSpec& m = s.measurements;
+  for (const Probe& p : m.probes)
+    if (const std::string why = unreadable(vec(p.position), false); !why.empty())
+      spdlog::warn("{}: measurements.probes '{}' at {} {}: p_{} would be NaN for the whole run", label, p.name,
+                   text(vec(p.position)), why, p.name);
+  for (const Gauge& g : m.gauges)
+    if (const std::string why = unreadable(vec(g.position), true); !why.empty())
+      spdlog::warn("{}: measurements.gauges '{}' at {} {}: h_{} would be 0 for the whole run", label, g.name,
+                   text(vec(g.position)), why, g.name);
+  bool any_box = false;
+  for (const ForceRegion& f : m.forces) any_box = any_box || f.solid < 0;
+  if (!any_box) return;
+  VecArray<D> walls =
+      s.has_tank ? tank_wall_points<D>(s.tank, s.tank_layers, s.dx, s.lattice, s.periodic, s.domain) : VecArray<D>();
+  const SolidParticles<D> solid = solid_particles<D>(s);
+  walls.insert(walls.end(), solid.r.begin(), solid.r.end());
+  for (const ForceRegion& f : m.forces) {
+    if (f.solid >= 0) continue;
+    const bool holds = std::any_of(walls.begin(), walls.end(), [&](const Vec<D>& x) {
+      for (int d = 0; d < D; ++d)
+        if (x[d] < f.box.min[d] - tol || x[d] > f.box.max[d] + tol) return false;
+      return true;
+    });
+    if (!holds)
+      spdlog::warn("{}: measurements.forces '{}' (box [{:.6g}] to [{:.6g}]) holds no wall particle: F_{}_* would be 0 for the "
+                   "whole run; put the box around the wall rows it should measure",
+                   label, f.name, fmt::join(f.box.min.begin(), f.box.min.begin() + D, ", "),
+                   fmt::join(f.box.max.begin(), f.box.max.begin() + D, ", "), f.name);
+  }
 }
 
 void check_geometry(Scene& s, const YAML::Node& raw, const std::string& label, std::vector<SceneIssue>& issues) {
@@ -851,6 +953,18 @@ Scene build_scene(const YAML::Node& raw_in, const std::string& label, const std:
   std::vector<SceneIssue> issues;
   s.name = res["name"] ? res["name"].as<std::string>() : std::filesystem::path(label).stem().string();
   s.resolved["name"] = s.name;
+  // The default output folder is results/NAME: one path component, nothing that climbs
+  // out of results/ or that a shell, a CSV or a JSON reader would misread.
+  if (const bool safe = !s.name.empty() && s.name.size() <= 200 && s.name != "." && s.name != ".." &&
+                        s.name.front() != '-' && std::all_of(s.name.begin(), s.name.end(), [](char c) {
+                          return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
+                        });
+      !safe)
+    issues.push_back(issue_at(ctx.overridden.count("name") ? "--set name" : label,
+                              raw["name"].IsDefined() ? raw["name"] : raw, "name",
+                              fmt::format("'{}' cannot name the results folder (results/NAME): use 1 to 200 letters, "
+                                          "digits, '_', '-' and '.' (not '.' or '..', not starting with '-')",
+                                          s.name)));
   s.dx = res["dx"].as<double>();
   s.h = res["h_over_dx"].as<double>() * s.dx;
   s.lattice = res["lattice"].as<std::string>();
@@ -999,9 +1113,29 @@ Scene build_scene(const YAML::Node& raw_in, const std::string& label, const std:
   if (out["frame_times"])
     for (const auto& t : out["frame_times"]) s.frame_times.push_back(t.as<double>());
   std::sort(s.frame_times.begin(), s.frame_times.end());
+  // Every row, frame and checkpoint is written: a count no run could use is a typo (an
+  // interval of 1e-20 s would never leave step 0's output).
+  auto too_many = [&](double interval, const char* key, double limit, const char* what) {
+    const double count = s.end_time / interval;
+    if (!(count <= limit))
+      issues.push_back(issue_at(
+          ctx.overridden.count(fmt::format("output.{}", key)) ? fmt::format("--set output.{}", key) : label,
+          raw["output"][key].IsDefined() ? raw["output"][key] : raw, fmt::format("output.{}", key),
+          fmt::format("end_time {} s / {} s makes {:.3g} {}, more than {:.0e}: give an interval of at least {:.3g} s",
+                      s.end_time, interval, count, what, limit, s.end_time / limit)));
+  };
+  too_many(s.series_interval, "series_interval", 1e6, "rows of series.csv");
+  if (s.write_frames) too_many(s.output_interval, "interval", 1e5, "frames");
+  if (s.checkpoint_interval > 0) too_many(s.checkpoint_interval, "checkpoint_interval", 1e5, "checkpoints");
   for (const auto& f : out["fields"]) s.output_fields.push_back(f.as<std::string>());
   s.output_directory = out["directory"] ? out["directory"].as<std::string>() : "results/" + s.name;
   read_measurements(res["measurements"], raw["measurements"], label, dim, s.measurements, issues);
+  if (issues.empty()) {
+    if (dim == 2)
+      warn_measurements_in<2>(s, label);
+    else
+      warn_measurements_in<3>(s, label);
+  }
   // A named solid's force is measured as a region's is: series.csv columns F_NAME_*.
   for (std::size_t k = 0; k < s.solids.size(); ++k) {
     const std::string& name = s.solids[k].name;
@@ -1075,11 +1209,15 @@ std::string read_scene_file(const std::filesystem::path& file) {
 }
 
 YAML::Node parse_scene(const std::string& yaml, const std::string& label) {
+  YAML::Node root;
   try {
-    return YAML::Load(yaml);
+    root = YAML::Load(yaml);
   } catch (const YAML::ParserException& e) {
     throw SceneError({SceneIssue{label, e.mark.line + 1, e.mark.column + 1, "", "malformed YAML: " + e.msg}});
   }
+  std::vector<SceneIssue> twice = duplicate_keys(root, label);
+  if (!twice.empty()) throw SceneError(std::move(twice));
+  return root;
 }
 
 }  // namespace
@@ -1104,14 +1242,14 @@ std::shared_ptr<const Registry> load_scene_registry(const std::filesystem::path&
 namespace {
 
 template <int D>
-void for_lattice(const Box& box, double dx, const std::array<double, 3>& anchor, double offset,
-                 const std::array<double, 3>& lo_ext, const std::array<double, 3>& hi_ext, VecArray<D>& out,
-                 const auto& keep) {
-  const double tol = 1e-9 * dx;
+void for_lattice(const Box& box, const std::array<double, 3>& step, const std::array<double, 3>& anchor,
+                 double offset, const std::array<double, 3>& lo_ext, const std::array<double, 3>& hi_ext,
+                 VecArray<D>& out, const auto& keep) {
   std::array<long, 3> k0{0, 0, 0}, k1{0, 0, 0};
   for (int d = 0; d < D; ++d) {
-    k0[d] = static_cast<long>(std::ceil((box.min[d] - lo_ext[d] - anchor[d] - offset * dx - tol) / dx));
-    k1[d] = static_cast<long>(std::floor((box.max[d] + hi_ext[d] - anchor[d] - offset * dx + tol) / dx));
+    const double tol = 1e-9 * step[d];
+    k0[d] = static_cast<long>(std::ceil((box.min[d] - lo_ext[d] - anchor[d] - offset * step[d] - tol) / step[d]));
+    k1[d] = static_cast<long>(std::floor((box.max[d] + hi_ext[d] - anchor[d] - offset * step[d] + tol) / step[d]));
   }
   std::array<long, 3> k{k0[0], D > 1 ? k0[1] : 0, D > 2 ? k0[2] : 0};
   const long kz1 = D > 2 ? k1[2] : 0, ky1 = D > 1 ? k1[1] : 0;
@@ -1119,7 +1257,7 @@ void for_lattice(const Box& box, double dx, const std::array<double, 3>& anchor,
     for (k[1] = D > 1 ? k0[1] : 0; k[1] <= ky1; ++k[1])
       for (k[0] = k0[0]; k[0] <= k1[0]; ++k[0]) {
         Vec<D> p;
-        for (int d = 0; d < D; ++d) p[d] = anchor[d] + (static_cast<double>(k[d]) + offset) * dx;
+        for (int d = 0; d < D; ++d) p[d] = anchor[d] + (static_cast<double>(k[d]) + offset) * step[d];
         if (keep(p)) out.push_back(p);
       }
 }
@@ -1129,10 +1267,10 @@ void for_lattice(const Box& box, double dx, const std::array<double, 3>& anchor,
 template <int D>
 VecArray<D> lattice_points(const Box& box, double dx, const std::string& lattice) {
   VecArray<D> out;
-  const std::array<double, 3> zero{0, 0, 0};
+  const std::array<double, 3> zero{0, 0, 0}, step{dx, dx, dx};
   auto all = [](const Vec<D>&) { return true; };
-  for_lattice<D>(box, dx, box.min, 0.0, zero, zero, out, all);
-  if (lattice == "bcc") for_lattice<D>(box, dx, box.min, 0.5, zero, zero, out, all);
+  for_lattice<D>(box, step, box.min, 0.0, zero, zero, out, all);
+  if (lattice == "bcc") for_lattice<D>(box, step, box.min, 0.5, zero, zero, out, all);
   return out;
 }
 
@@ -1144,15 +1282,18 @@ VecArray<D> tank_wall_points(const Box& tank_in, int layers, double dx, const st
   const double depth = (layers - 1) * row;
   const double tol = 1e-9 * dx;
   Box tank = tank_in;
-  std::array<double, 3> lo{0, 0, 0}, hi{0, 0, 0};
+  std::array<double, 3> lo{0, 0, 0}, hi{0, 0, 0}, step{dx, dx, dx};
   for (int d = 0; d < D; ++d) {
     if (periodic[d]) {  // one period, the point at period.max being the image of period.min
       tank.min[d] = period.min[d];
       tank.max[d] = period.max[d] - 0.25 * dx;
       continue;
     }
-    lo[d] = depth;
-    hi[d] = d == D - 1 ? 0.0 : depth;  // open top
+    // Side axes: columns spaced so that both side walls' rows stand on their faces.
+    if (d < D - 1) step[d] = tank_column_spacing(tank, d, dx, lattice);
+    const double side_depth = step[d] == dx ? depth : depth * (step[d] / dx);
+    lo[d] = side_depth;
+    hi[d] = d == D - 1 ? 0.0 : side_depth;  // open top
   }
   // A point is wall if it is not strictly inside the tank (floor and sides only).
   auto wall = [&](const Vec<D>& p) {
@@ -1164,9 +1305,17 @@ VecArray<D> tank_wall_points(const Box& tank_in, int layers, double dx, const st
     return false;
   };
   VecArray<D> out;
-  for_lattice<D>(tank, dx, tank.min, 0.0, lo, hi, out, wall);
-  if (bcc) for_lattice<D>(tank, dx, tank.min, 0.5, lo, hi, out, wall);
+  for_lattice<D>(tank, step, tank.min, 0.0, lo, hi, out, wall);
+  if (bcc) for_lattice<D>(tank, step, tank.min, 0.5, lo, hi, out, wall);
   return out;
+}
+
+double tank_column_spacing(const Box& tank, int d, double dx, const std::string& lattice) {
+  const double row = row_spacing(dx, lattice);
+  const double extent = tank.max[d] - tank.min[d];
+  const double rows = std::max(1.0, std::round(extent / row));
+  if (std::abs(extent - rows * row) <= 1e-9 * dx) return dx;
+  return dx * (extent / (rows * row));
 }
 
 template <int D>
@@ -1199,7 +1348,7 @@ std::vector<char> carved_mask(const Scene& s, const VecArray<D>& pts) {
 #pragma omp parallel for schedule(static)
   for (long i = 0; i < n; ++i) {
     const Vec<D>& x = pts[static_cast<std::size_t>(i)];
-    bool out = s.has_tank && in_tank_solid<D>(s.tank, s.tank_layers, row, s.periodic, x);
+    bool out = s.has_tank && beyond_tank_surface<D>(s.tank, row, s.periodic, x);
     for (std::size_t k = 0; k < s.solids.size() && !out; ++k) out = in_solid<D>(s.solids[k].shape, row, x, &near[k]);
     mask[static_cast<std::size_t>(i)] = out ? 1 : 0;
   }
@@ -1226,6 +1375,57 @@ SolidParticles<D> solid_particles(const Scene& s) {
     }
   }
   return out;
+}
+
+template <int D>
+std::vector<std::string> tank_row_problems(const Box& tank, int layers, double dx, const std::string& lattice,
+                                           const std::array<bool, 3>& periodic, const VecArray<D>& walls) {
+  const char* axis_name[3] = {"x", D == 2 ? "z" : "y", "z"};
+  const double row = row_spacing(dx, lattice), tol = 1e-9 * dx;
+  std::vector<std::string> out;
+  for (int d = 0; d < D; ++d) {
+    if (periodic[static_cast<std::size_t>(d)]) continue;
+    const double step = d < D - 1 ? tank_column_spacing(tank, d, dx, lattice) : dx;
+    const double row_d = row * (step / dx);
+    // The faces: min (the floor along the last axis) and, for side axes, max; each with
+    // `layers` rows outwards from the face, row_d apart, and no wall particle between.
+    for (int side = 0; side < (d < D - 1 ? 2 : 1); ++side) {
+      const double face = side == 0 ? tank.min[d] : tank.max[d], out_dir = side == 0 ? -1.0 : 1.0;
+      std::vector<int> count(static_cast<std::size_t>(layers), 0);
+      long stray = 0;
+      for (const Vec<D>& x : walls) {
+        const double depth = (x[d] - face) * out_dir;  // >= 0 behind the face
+        if (depth < -tol) continue;
+        const double k = depth / row_d;
+        const long n = std::lround(k);
+        if (std::abs(k - static_cast<double>(n)) * row_d <= tol && n < layers)
+          ++count[static_cast<std::size_t>(n)];
+        else
+          ++stray;
+      }
+      for (int n = 0; n < layers; ++n)
+        if (count[static_cast<std::size_t>(n)] == 0)
+          out.push_back(fmt::format("the wall at {} = {} m has no row {} ({} m)", axis_name[d], face, n + 1,
+                                    face + out_dir * n * row_d));
+      if (stray > 0)
+        out.push_back(fmt::format("{} wall particles behind the wall at {} = {} m stand off its rows", stray,
+                                  axis_name[d], face));
+    }
+  }
+  return out;
+}
+
+template std::vector<std::string> tank_row_problems<2>(const Box&, int, double, const std::string&,
+                                                       const std::array<bool, 3>&, const VecArray<2>&);
+template std::vector<std::string> tank_row_problems<3>(const Box&, int, double, const std::string&,
+                                                       const std::array<bool, 3>&, const VecArray<3>&);
+std::vector<std::string> tank_row_problems(const Scene& s) {
+  if (!s.has_tank) return {};
+  if (s.dimension == 2)
+    return tank_row_problems<2>(s.tank, s.tank_layers, s.dx, s.lattice, s.periodic,
+                                tank_wall_points<2>(s.tank, s.tank_layers, s.dx, s.lattice, s.periodic, s.domain));
+  return tank_row_problems<3>(s.tank, s.tank_layers, s.dx, s.lattice, s.periodic,
+                              tank_wall_points<3>(s.tank, s.tank_layers, s.dx, s.lattice, s.periodic, s.domain));
 }
 
 template std::vector<char> carved_mask<2>(const Scene&, const VecArray<2>&);

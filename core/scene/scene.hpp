@@ -65,6 +65,9 @@ struct Scene {
   double rho0 = 0, c0 = 0;  // kg/m^3, m/s (c0 resolved from the coefficient if given so)
   std::array<double, 3> gravity{0, 0, 0};
   Box domain;  // particles leaving it are removed
+  // The scene check's estimate, from the boxes, of the particle count and the memory the
+  // run needs (bytes), said again if an allocation fails.
+  double estimated_particles = 0, estimated_bytes = 0;
   // Axes along which the domain is periodic (period domain.max - domain.min): particles
   // leaving through one face come back through the other; a tank has no side walls there.
   std::array<bool, 3> periodic{false, false, false};
@@ -152,13 +155,45 @@ bool in_tank_solid(const Box& tank, int layers, double row, const std::array<boo
   return !inside_surface;
 }
 
+// The spacing of a tank's wall columns along side axis d: dx where tank.max - tank.min
+// is a whole number of rows (to 1e-9 dx), else the spacing nearest dx that makes it one,
+// so that both side walls keep every row on their given faces whatever dx is.
+double tank_column_spacing(const Box& tank, int d, double dx, const std::string& lattice);
+
+// Whether x lies beyond a tank's wall surface (half a row inside the inner wall rows):
+// below the floor's or outside a side wall's, however far; fluid there is carved away.
+// A point on the surface is inside. The top is open; no walls along `periodic` axes.
+template <int D>
+bool beyond_tank_surface(const Box& tank, double row, const std::array<bool, 3>& periodic, const Vec<D>& x) {
+  const double tol = 1e-9 * row, inset = 0.5 * row;
+  for (int d = 0; d < D; ++d) {
+    if (periodic[static_cast<std::size_t>(d)]) continue;
+    if (!(x[d] >= tank.min[d] + inset - tol)) return true;
+    if (d < D - 1 && !(x[d] <= tank.max[d] - inset + tol)) return true;
+  }
+  return false;
+}
+
 // Wall particles of an open-top tank whose inner wall rows lie on `tank` (floor and
-// sides), `layers` rows deep (rows dx/2 apart on a bcc lattice, dx on a cubic one).
+// sides), `layers` rows deep (rows dx/2 apart on a bcc lattice, dx on a cubic one; along
+// a side axis whose extent is not a whole number of rows, rows and columns are spaced
+// tank_column_spacing instead of dx, so that the far wall's rows stand on tank.max too).
 // Along `periodic` axes the walls span [period.min, period.max) on a lattice anchored at
 // period.min, with no side walls: a channel.
 template <int D>
 VecArray<D> tank_wall_points(const Box& tank, int layers, double dx, const std::string& lattice,
                              const std::array<bool, 3>& periodic = {false, false, false}, const Box& period = {});
+
+// What is wrong with a tank's wall particles (from tank_wall_points): each face (the
+// floor, each side wall) must have `layers` rows, `row` apart outwards from it, to
+// 1e-9 dx, and no particle behind it off those rows. Empty when they are right; `sph
+// check` and tests/test_walls.cpp run it.
+template <int D>
+std::vector<std::string> tank_row_problems(const Box& tank, int layers, double dx, const std::string& lattice,
+                                           const std::array<bool, 3>& periodic, const VecArray<D>& walls);
+
+// The same for a scene's tank (none without one).
+std::vector<std::string> tank_row_problems(const Scene& s);
 
 // For each wall particle of a tank, the vector to the nearest point of the wall surface
 // placed `offset` inside the inner wall rows (floor and side walls; none along `periodic`
@@ -169,8 +204,9 @@ template <int D>
 VecArray<D> tank_wall_surface(const VecArray<D>& walls, const Box& tank, double offset,
                               const std::array<bool, 3>& periodic = {false, false, false});
 
-// 1 for each point within the tank's walls (beyond their surface) or a solid's surface:
-// the fluid carved away there (the scene check counts it, the run removes it).
+// 1 for each point beyond the tank's wall surface (in its walls or past them) or within a
+// solid's surface: the fluid carved away there (the scene check counts it, the run
+// removes it).
 template <int D>
 std::vector<char> carved_mask(const Scene& s, const VecArray<D>& pts);
 

@@ -4,15 +4,22 @@
 
 #include <omp.h>
 
+#include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include <csignal>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <memory>
 
 #include <fmt/chrono.h>
 #include <fmt/format.h>
@@ -24,6 +31,7 @@
 #include "core/config/errors.hpp"
 #include "core/io/append_file.hpp"
 #include "core/io/checkpoint.hpp"
+#include "core/io/partial_file.hpp"
 #include "core/io/vtk_writer.hpp"
 
 namespace sph {
@@ -113,37 +121,64 @@ std::shared_ptr<spdlog::logger> make_logger(const std::filesystem::path& log_fil
   return logger;
 }
 
-// SIGINT / SIGTERM: the run finishes its step, writes a checkpoint and stops (exit 5); a
-// second signal stops it at once.
+// SIGINT / SIGTERM: the run finishes its step, writes a checkpoint and stops (exit 5).
+// Before the run loop (setup: nothing computed yet) a signal ends the process at once,
+// and so does a second signal at any time: exit 128 + signal (130 for SIGINT), the
+// temporary file being written removed, so no partial file is left.
 volatile std::sig_atomic_t g_stop_signal = 0;
+volatile std::sig_atomic_t g_in_loop = 0;  // 1 while the loop can stop with a checkpoint
 
 // C++ linkage, so internal to this file: an `extern "C"` handler is one global symbol,
 // and a program defining its own of that name would take its place in the library.
 void on_stop_signal(int sig) {
-  if (g_stop_signal) {
-    std::signal(sig, SIG_DFL);
-    std::raise(sig);
+  if (g_stop_signal || !g_in_loop) {
+    io::remove_partial_files();
+    static const char kSetup[] = "\nsph: stopped during setup or output by a signal; nothing more is written\n";
+    static const char kAgain[] = "\nsph: stopped at once by a second signal; the last checkpoint stays\n";
+    const char* text = g_stop_signal ? kAgain : kSetup;
+    const std::size_t len = g_stop_signal ? sizeof(kAgain) - 1 : sizeof(kSetup) - 1;
+    if (::write(STDERR_FILENO, text, len) < 0) {
+    }
+    ::_exit(128 + sig);
   }
   g_stop_signal = sig;
 }
 
-// Restores the previous handlers when the run ends.
+// Installed for the whole of run_scene (setup included) and restored when it returns.
+// SIGXFSZ (a file past `ulimit -f`) is ignored so that the write fails with EFBIG and
+// the run ends as with a full disk (exit 4, the last good output kept).
 struct StopSignals {
   struct sigaction old_int {
-  }, old_term{};
+  }, old_term{}, old_xfsz{};
   StopSignals() {
     g_stop_signal = 0;
+    g_in_loop = 0;
     struct sigaction sa {};
     sa.sa_handler = on_stop_signal;
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, &old_int);
     sigaction(SIGTERM, &sa, &old_term);
+    struct sigaction ignore {};
+    ignore.sa_handler = SIG_IGN;
+    sigemptyset(&ignore.sa_mask);
+    sigaction(SIGXFSZ, &ignore, &old_xfsz);
   }
   ~StopSignals() {
+    g_in_loop = 0;
     sigaction(SIGINT, &old_int, nullptr);
     sigaction(SIGTERM, &old_term, nullptr);
+    sigaction(SIGXFSZ, &old_xfsz, nullptr);
   }
 };
+
+// The next time after t of a series counted on in steps of `interval` from `next`: one
+// step at a time as always, but computed where that would take many steps (an interval
+// far below dt), so that no interval can stall the loop.
+double next_after(double next, double interval, double t) {
+  for (int k = 0; k < 64 && next <= t + 1e-12; ++k) next += interval;
+  if (next <= t + 1e-12) next = std::max(interval * (std::floor((t + 1e-12) / interval) + 1), std::nextafter(t, 1e300));
+  return next;
+}
 
 // The run loop's own state, which a checkpoint carries besides the simulation's.
 struct LoopState {
@@ -205,8 +240,86 @@ std::vector<fs::path> checkpoint_files(const fs::path& dir) {
   return out;
 }
 
+// What an allocation that failed needed against what this process and machine have.
+std::string memory_report(const Scene& scene) {
+  auto gib = [](double b) { return b / (1024.0 * 1024.0 * 1024.0); };
+  double rss = 0, available = -1;
+  std::ifstream status("/proc/self/status"), meminfo("/proc/meminfo");
+  for (std::string line; std::getline(status, line);)
+    if (line.rfind("VmHWM:", 0) == 0) rss = std::atof(line.c_str() + 6) * 1024.0;  // the peak resident
+  for (std::string line; std::getline(meminfo, line);)
+    if (line.rfind("MemAvailable:", 0) == 0) available = std::atof(line.c_str() + 13) * 1024.0;
+  const double total = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
+  std::string limit = "none";
+  if (struct rlimit as {}; getrlimit(RLIMIT_AS, &as) == 0 && as.rlim_cur != RLIM_INFINITY)
+    limit = fmt::format("{:.3g} GiB", gib(static_cast<double>(as.rlim_cur)));
+  return fmt::format(
+      "out of memory: an allocation failed. The scene needs about {:.3g} GiB ({:.3g} particles, the scene check's "
+      "estimate); this process held up to {:.3g} GiB; the machine has {:.3g} GiB available of {:.3g} GiB, and the "
+      "address-space limit (ulimit -v) is {}. Raise dx (memory goes as dx^-{}), or run where more memory is free",
+      gib(scene.estimated_bytes), scene.estimated_particles, gib(rss), available < 0 ? 0.0 : gib(available),
+      gib(total), limit, scene.dimension);
+}
+
+// An output folder is one run's at a time: an exclusive flock on DIR/.sph.lock, held
+// until the process ends. The kernel drops it on any exit, SIGKILL included, so a lock
+// file left behind never blocks a later run or --resume; the holder writes its pid in it.
+class FolderLock {
+ public:
+  FolderLock() = default;
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+  ~FolderLock() { release(); }
+  // "" once held; else why not (another run holds it, with its pid).
+  std::string take(const fs::path& dir) {
+    release();
+    const fs::path file = dir / ".sph.lock";
+    fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) return fmt::format("cannot open the lock file {}: {}", file.string(), std::strerror(errno));
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      char buf[32] = {};
+      const ssize_t n = ::pread(fd_, buf, sizeof buf - 1, 0);
+      const std::string pid = n > 0 ? std::string(buf, static_cast<std::size_t>(n)) : std::string("?");
+      release();
+      return fmt::format(
+          "another sph run (pid {}) is writing to {}: wait for it to end, or give another -o (two runs in one folder "
+          "would mix their files)",
+          pid.substr(0, pid.find_first_not_of("0123456789")), dir.string());
+    }
+    const std::string pid = std::to_string(::getpid());
+    if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, pid.data(), pid.size(), 0) < 0) {
+    }  // the pid is for messages only
+    return "";
+  }
+  void release() {
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = -1;
+  }
+
+ private:
+  int fd_ = -1;
+};
+
+// The step of series.csv's last row within its first `bytes` (a resumed run's file), -1
+// if none: the row a run ends with is not written twice.
+long last_series_step(const fs::path& file, long long bytes) {
+  std::ifstream in(file, std::ios::binary);
+  const long long from = std::max(0LL, bytes - 4096);
+  in.seekg(from);
+  std::string tail(static_cast<std::size_t>(bytes - from), '\0');
+  in.read(tail.data(), static_cast<std::streamsize>(tail.size()));
+  tail.resize(static_cast<std::size_t>(std::max<std::streamsize>(0, in.gcount())));
+  while (!tail.empty() && tail.back() == '\n') tail.pop_back();
+  const std::size_t start = tail.rfind('\n') == std::string::npos ? 0 : tail.rfind('\n') + 1;
+  // t,dt,step,...: the third field
+  const std::size_t a = tail.find(',', start), b = a == std::string::npos ? a : tail.find(',', a + 1);
+  if (b == std::string::npos || !std::isdigit(static_cast<unsigned char>(tail[start]))) return -1;
+  return std::atol(tail.c_str() + b + 1);
+}
+
 template <int D>
-int run_dimension(const Scene& scene, const fs::path& dir, const RunOptions& options) {
+int run_dimension(const Scene& scene, const fs::path& dir, const RunOptions& options,
+                  std::unique_ptr<Simulation<D>> built) {
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
   io::RunSummary summary;
@@ -217,7 +330,6 @@ int run_dimension(const Scene& scene, const fs::path& dir, const RunOptions& opt
   summary.end_time = scene.end_time;
   summary.threads = omp_get_max_threads();
 
-  auto built = std::make_unique<Simulation<D>>(scene);
   summary.fluid_particles = built->state().fluid.size();
   summary.wall_particles = built->state().walls.size();
   summary.bytes_per_particle = built->state().fluid.bytes_per_particle();
@@ -298,9 +410,18 @@ int run_dimension(const Scene& scene, const fs::path& dir, const RunOptions& opt
   io::PvdIndex pvd(dir / "particles.pvd");
   io::AppendFile series;
   const MeasurementSpec& spec = scene.measurements;
+  long last_row_step = -1;  // the step of series.csv's last row
   if (options.resume) {
     series.open(dir / "series.csv", loop.series_bytes);
-    pvd.reset(loop.pvd);
+    last_row_step = last_series_step(dir / "series.csv", loop.series_bytes);
+    // Frames deleted since the checkpoint are not listed: the index names only files that exist.
+    std::vector<std::pair<double, std::string>> frames;
+    for (const auto& entry : loop.pvd)
+      if (fs::exists(dir / entry.second)) frames.push_back(entry);
+    if (frames.size() != loop.pvd.size())
+      spdlog::warn("{} of the {} frames particles.pvd listed at the checkpoint are missing from {}: no longer listed",
+                   loop.pvd.size() - frames.size(), loop.pvd.size(), (dir / "frames").string());
+    pvd.reset(frames);
   } else {
     series.open(dir / "series.csv");
     std::string extra_columns;  // the scene's probes, gauges, forces and floating bodies
@@ -327,6 +448,8 @@ int run_dimension(const Scene& scene, const fs::path& dir, const RunOptions& opt
   // healthy false: the state that failed, whose positions may be NaN: no neighbour search
   // for the probes and forces, which are written as NaN.
   auto write_series = [&](bool healthy = true) {
+    if (healthy && s.step == last_row_step) return;  // this state's row is written already (the last step)
+    last_row_step = s.step;
     PhaseTimer timer(sim.times().output, &sim.times().neighbours);
     const Measurements m = sim.measure();
     std::string row = fmt::format(
@@ -460,12 +583,6 @@ int run_dimension(const Scene& scene, const fs::path& dir, const RunOptions& opt
     return code;
   };
 
-  if (!options.resume) {
-    write_series();
-    write_frame();
-    write_surfaces();
-    passed(scene.frame_times, loop.next_frame_time, s.t);  // those at t = 0 are the first frame
-  }
   // A checkpoint falls due at its simulated time and is taken at the next neighbour-list
   // rebuild (Simulation::at_list_rebuild), forced after kCheckpointWait steps without one:
   // both rules depend on the simulation only, so a resumed run repeats them.
@@ -477,8 +594,14 @@ int run_dimension(const Scene& scene, const fs::path& dir, const RunOptions& opt
   const auto run_start = clock::now();
   const long steps_before = s.step;
   const double t_before = s.t;
-  StopSignals signals;
+  g_in_loop = 1;  // from here a first signal stops the run after a checkpoint
   try {
+    if (!options.resume) {
+      write_series();
+      write_frame();
+      write_surfaces();
+      passed(scene.frame_times, loop.next_frame_time, s.t);  // those at t = 0 are the first frame
+    }
     while (s.t < scene.end_time - 1e-12 && (scene.max_steps == 0 || s.step < scene.max_steps)) {
       if (checkpoint_due || g_stop_signal) {
         // At step 0 the lists are the constructor's, just built: rebuilt again at once.
@@ -502,17 +625,17 @@ int run_dimension(const Scene& scene, const fs::path& dir, const RunOptions& opt
       sim.advance();
       if (s.t >= loop.next_series - 1e-12) {
         write_series();
-        while (loop.next_series <= s.t + 1e-12) loop.next_series += scene.series_interval;
+        loop.next_series = next_after(loop.next_series, scene.series_interval, s.t);
       }
       write_surfaces();
       const bool at_frame_time = passed(scene.frame_times, loop.next_frame_time, s.t);
       if (s.t >= loop.next_frame - 1e-12 || at_frame_time) {
         write_frame();
-        while (loop.next_frame <= s.t + 1e-12) loop.next_frame += scene.output_interval;
+        loop.next_frame = next_after(loop.next_frame, scene.output_interval, s.t);
       }
       if (scene.checkpoint_interval > 0 && s.t >= loop.next_checkpoint - 1e-12) {
         checkpoint_due = true;
-        while (loop.next_checkpoint <= s.t + 1e-12) loop.next_checkpoint += scene.checkpoint_interval;
+        loop.next_checkpoint = next_after(loop.next_checkpoint, scene.checkpoint_interval, s.t);
       }
       // Every 2 s of wall time: series.csv written out (never more than that behind) and
       // the progress line.
@@ -528,6 +651,9 @@ int run_dimension(const Scene& scene, const fs::path& dir, const RunOptions& opt
                      sim.last_dt_criterion(), rate > 0 ? (scene.end_time - s.t) / rate : 0.0);
       }
     }
+    write_series();
+    if (loop.last_frame_t != s.t) write_frame();
+    finish("completed", kExitOk, "");
   } catch (const RuntimeFailure& e) {
     spdlog::error("run failed ({}): {}", e.cause(), e.what());
     write_series(false);
@@ -541,20 +667,66 @@ int run_dimension(const Scene& scene, const fs::path& dir, const RunOptions& opt
     }
     finish("failed", kExitRuntimeFailure, e.what(), e.cause());
     return kExitRuntimeFailure;
+  } catch (const std::bad_alloc&) {
+    const std::string why = memory_report(scene);
+    spdlog::error("run failed (memory) at t = {:.6f} s (step {}): {}", s.t, s.step, why);
+    write_series(false);
+    finish("failed", kExitRuntimeFailure, why, "memory");
+    return kExitRuntimeFailure;
+  } catch (const OutputError& e) {
+    // Disk full or past the file-size limit: what was written whole stays (no half row,
+    // no temporary file); rows that cannot be written are dropped, and summary.json,
+    // small, says why if it can still be written.
+    spdlog::error("{}", e.what());
+    try {  // the rows so far, if series.csv itself is not what failed
+      series.flush();
+    } catch (const OutputError&) {
+      series.discard();
+    }
+    try {
+      finish("failed", kExitIoError, e.what(), "output");
+    } catch (const std::exception& again) {
+      spdlog::error("summary.json cannot be written either: {}", again.what());
+    }
+    return kExitIoError;
   }
-  write_series();
-  if (loop.last_frame_t != s.t) write_frame();
-  finish("completed", kExitOk, "");
   spdlog::info("done: {} steps to t = {:.4f} s in {:.2f} s ({:.3g} particle-steps/s), {} particles out", s.step, s.t,
                summary.wall_seconds, summary.particle_steps_per_second, s.lost.size());
   return kExitOk;
 }
 
-}  // namespace
-
-int run_scene(const Scene& scene, const RunOptions& options) {
+template <int D>
+int run_in(const Scene& scene, const RunOptions& options) {
   const fs::path dir = options.output_dir.empty() ? fs::path(scene.output_directory) : options.output_dir;
+  StopSignals signals;  // a signal during setup ends the process at once: nothing is computed yet
+  // The particles first, before any folder is made: a scene the run cannot start (too
+  // little memory, an interval below the first dt) leaves nothing behind.
+  std::unique_ptr<Simulation<D>> built;
+  try {
+    built = std::make_unique<Simulation<D>>(scene);
+  } catch (const std::bad_alloc&) {
+    spdlog::error("{}", memory_report(scene));
+    return kExitRuntimeFailure;
+  }
+  if (!options.resume && scene.series_interval < built->last_dt())
+    throw SceneError({SceneIssue{
+        scene.file, 0, 0, "output.series_interval",
+        fmt::format("{} s is shorter than the first time step, {:.4g} s ({}): series.csv gets at most one row a step; "
+                    "give at least {:.4g} s",
+                    scene.series_interval, built->last_dt(), built->last_dt_criterion(), built->last_dt())}});
+
   std::error_code ec;
+  FolderLock lock;
+  auto lock_or_refuse = [&]() {
+    const std::string why = lock.take(dir);
+    if (!why.empty()) spdlog::error("{}", why);
+    return why.empty();
+  };
+  if (options.resume && !fs::is_directory(dir, ec)) {
+    spdlog::error("{} is not a results folder: nothing to resume", dir.string());
+    return kExitSceneError;
+  }
+  if (fs::is_directory(dir, ec) && !lock_or_refuse()) return kExitIoError;
   // Results of an earlier run in the same folder are kept, not overwritten or mixed
   // with this run's frames: that folder is renamed with the time it was moved aside.
   if (!options.resume && fs::exists(dir / "summary.json", ec)) {
@@ -570,6 +742,7 @@ int run_scene(const Scene& scene, const RunOptions& options) {
                     ec.message());
       return kExitIoError;
     }
+    lock.release();  // it went along with the earlier run
     spdlog::info("{} held an earlier run: moved to {}", dir.string(), aside.string());
   }
   if (options.resume) {  // a completed run has nothing to go on with
@@ -585,6 +758,7 @@ int run_scene(const Scene& scene, const RunOptions& options) {
     spdlog::error("cannot create the output folder {}: {}", dir.string(), ec ? ec.message() : "not a folder");
     return kExitIoError;
   }
+  if (!lock_or_refuse()) return kExitIoError;
   {
     std::ofstream probe(dir / ".write_test");
     if (!probe) {
@@ -592,26 +766,35 @@ int run_scene(const Scene& scene, const RunOptions& options) {
       return kExitIoError;
     }
   }
-  fs::remove(dir / ".write_test");
+  fs::remove(dir / ".write_test", ec);
   auto logger = make_logger(dir / "run.log", options.resume);
   auto previous = spdlog::default_logger();
   spdlog::set_default_logger(logger);
   int code = kExitIoError;
   try {
     if (!options.resume) io::write_text_atomic(dir / "scene.resolved.yaml", scene.resolved_text());
-    code = scene.dimension == 2 ? run_dimension<2>(scene, dir, options) : run_dimension<3>(scene, dir, options);
+    code = run_dimension<D>(scene, dir, options, std::move(built));
   } catch (const OutputError& e) {  // disk full, folder removed, ...
     spdlog::error("{}", e.what());
     code = kExitIoError;
   } catch (const fs::filesystem_error& e) {
     spdlog::error("{}", e.what());
     code = kExitIoError;
+  } catch (const std::bad_alloc&) {
+    spdlog::error("{}", memory_report(scene));
+    code = kExitRuntimeFailure;
   } catch (...) {
     spdlog::set_default_logger(previous);
     throw;
   }
   spdlog::set_default_logger(previous);
   return code;
+}
+
+}  // namespace
+
+int run_scene(const Scene& scene, const RunOptions& options) {
+  return scene.dimension == 2 ? run_in<2>(scene, options) : run_in<3>(scene, options);
 }
 
 }  // namespace sph

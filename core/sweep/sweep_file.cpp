@@ -10,6 +10,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "core/config/errors.hpp"
+#include "core/config/yaml_schema.hpp"
 
 namespace sph::sweep {
 
@@ -199,6 +200,8 @@ SweepFile load_sweep_text(const std::string& text, const fs::path& file, const R
   } catch (const YAML::ParserException& e) {
     throw SceneError({{file.string(), e.mark.line + 1, e.mark.column + 1, "", e.msg}});
   }
+  if (std::vector<SceneIssue> twice = duplicate_keys(root, file.string()); !twice.empty())
+    throw SceneError(std::move(twice));
   if (!root.IsMap()) throw SceneError({{file.string(), 0, 0, "", "a sweep file is a mapping (docs/sweeps.md)"}});
   rd.only(root, "",
           {"sweep_version", "name", "base", "set", "plugin_parameters", "expect", "groups", "axes", "combinations",
