@@ -1,18 +1,23 @@
 // The `sph` command: run, check, list plugins, benchmark and sweep.
 #include <malloc.h>
 
+#include <csignal>
+
 #include <omp.h>
 
 #include <filesystem>
 #include <iostream>
+#include <system_error>
 
 #include <fmt/format.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 
 #include "apps/sph/bench.hpp"
 #include "apps/sph/sweep.hpp"
 #include "core/config/errors.hpp"
+#include "core/config/text_match.hpp"
 #include "core/registry/plugin_loader.hpp"
 #include "core/registry/registry.hpp"
 #include "core/scene/scene.hpp"
@@ -56,6 +61,12 @@ int main(int argc, char** argv) {
   // to 32 MiB), after which a sort's freed scratch and old lists stay resident in the heap:
   // about 35 bytes per particle at 100k particles, 20 at 5k (docs/performance.md).
   mallopt(M_MMAP_THRESHOLD, 32 * 1024);
+  // stdout may be a pipe whose reader has gone (`sph run ... | head -1`): a lost line of
+  // output must not kill a run or a sweep (their results are in files).
+  std::signal(SIGPIPE, SIG_IGN);
+  // The log on stderr: stdout carries only what a command prints (`sph check` prints the
+  // resolved scene there, a file a user may run again).
+  spdlog::set_default_logger(spdlog::stderr_color_mt("sph_console"));
   CLI::App app{"sph: weakly-compressible SPH for free-surface flows (dam breaks)"};
   app.require_subcommand(1);
 
@@ -74,8 +85,15 @@ int main(int argc, char** argv) {
   run->add_option("--set", sets, "override a scene key, e.g. --set physics.viscosity.alpha=0.1")->take_all();
   run->add_flag("-q,--quiet", quiet, "no progress line");
   run->callback([&] {
-    if (run_scene_opt->count() == 0 && resume_opt->count() == 0)
+    if (run_scene_opt->count() == 0 && resume_opt->count() == 0) {
+      // `--set k=v scene.yaml`: --set takes every word after it, the scene included.
+      for (const auto& s : sets)
+        if (s.find('=') == std::string::npos)
+          throw CLI::ValidationError("--set", fmt::format("'{}' is not KEY=VALUE: if it is the scene file, give it "
+                                                          "before --set (sph run {} --set ...)",
+                                                          s, s));
       throw CLI::RequiredError("a scene file or --resume DIR");
+    }
     if (resume_opt->count() && (!sets.empty() || !out_dir.empty()))
       throw CLI::ValidationError("--resume", "continues the run as it was: no --set and no -o");
   });
@@ -161,9 +179,10 @@ int main(int argc, char** argv) {
                    scene_file, fmt::join(problems, "\n  "));
         return sph::kExitSceneError;
       }
-      fmt::print("# {} is valid; the tank's walls have every row on their faces. Resolved scene (defaults filled "
-                 "in):\n{}",
-                 scene_file, scene.resolved_text());
+      fmt::print(
+          "# {} is valid; the tank's walls have every row on their faces. Resolved scene (defaults filled "
+          "in):\n{}",
+          scene_file, scene.resolved_text());
       return 0;
     }
     sph::RunOptions opt;
@@ -174,21 +193,25 @@ int main(int argc, char** argv) {
     const std::string dir = opt.output_dir.empty() ? scene.output_directory : opt.output_dir.string();
     if ((code == sph::kExitOk || code == sph::kExitRuntimeFailure || code == sph::kExitInterrupted) &&
         std::filesystem::exists(std::filesystem::path(dir) / "summary.json")) {
-      fmt::print(
-          "\nResults in {0}/\n  summary.json        run summary (status, steps, particle-steps/s, provenance)\n"
-          "  series.csv          time series: energies, front, mean pressures, particles out\n"
-          "  particles.pvd       open in ParaView (File > Open), frames in frames/*.vtu\n"
-          "  scene.resolved.yaml the scene with every default filled in\n  run.log             the log\n"
-          "  checkpoints/        the last two checkpoints: sph run --resume {0} goes on from them\n",
-          dir);
+      try {
+        fmt::print(
+            "\nResults in {0}/\n  summary.json        run summary (status, steps, particle-steps/s, provenance)\n"
+            "  series.csv          time series: energies, front, mean pressures, particles out\n"
+            "  particles.pvd       open in ParaView (File > Open), frames in frames/*.vtu\n"
+            "  scene.resolved.yaml the scene with every default filled in\n  run.log             the log\n"
+            "  checkpoints/        the last two checkpoints: sph run --resume {1} goes on from them\n",
+            dir, sph::shell_quoted(dir));
+      } catch (const std::system_error&) {  // stdout closed: the results are in the folder all the same
+      }
     }
     return code;
   } catch (const sph::SceneError& e) {
     fmt::print(stderr, "error: the scene cannot be run:\n{}\n", e.what());
     return sph::kExitSceneError;
   } catch (const std::bad_alloc&) {
-    fmt::print(stderr, "error: out of memory before the run started (reading the scene or its files): free memory, "
-                       "or lift `ulimit -v`\n");
+    fmt::print(stderr,
+               "error: out of memory before the run started (reading the scene or its files): free memory, "
+               "or lift `ulimit -v`\n");
     return sph::kExitRuntimeFailure;
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: {}\n", e.what());

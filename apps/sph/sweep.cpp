@@ -18,6 +18,8 @@
 #include <optional>
 #include <set>
 #include <sstream>
+#include <system_error>
+#include <utility>
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -35,6 +37,16 @@ namespace fs = std::filesystem;
 using sweep::Combination;
 
 namespace {
+
+// A line on stdout, which may be a pipe whose reader has gone (`sph sweep ... | head`):
+// SIGPIPE is ignored (apps/sph/main.cpp) and the lost line does not stop the sweep.
+template <class... Args>
+void say(fmt::format_string<Args...> format, Args&&... args) {
+  try {
+    fmt::print(format, std::forward<Args>(args)...);
+  } catch (const std::system_error&) {
+  }
+}
 
 // SIGINT / SIGTERM: start no more runs, stop the running ones (each checkpoints), exit 5.
 // Not `extern "C"`: that would be one global symbol with libsph's run handler.
@@ -337,9 +349,8 @@ int run_sweep(const SweepOptions& opt) {
   if (opt.list) {
     const char* names[] = {"finished", "resume", "run", "invalid"};
     for (std::size_t i = 0; i < sw.runs.size(); ++i) {
-      fmt::print("{:<9} {}  --set {}\n", names[static_cast<int>(plans[i])], sw.runs[i].name,
-                 fmt::join(sw.runs[i].sets, " "));
-      if (plans[i] == Plan::invalid) fmt::print("          {}\n", rows[i].message);
+      say("{:<9} {}  --set {}\n", names[static_cast<int>(plans[i])], sw.runs[i].name, fmt::join(sw.runs[i].sets, " "));
+      if (plans[i] == Plan::invalid) say("          {}\n", rows[i].message);
     }
     return kExitOk;
   }
@@ -454,7 +465,7 @@ int run_sweep(const SweepOptions& opt) {
       if (std::isfinite(rows[i].m.front_error)) what += fmt::format(", front error {:.2f}%", rows[i].m.front_error);
       if (std::isfinite(rows[i].m.pressure_error))
         what += fmt::format(", pressure error {:.2f}%", rows[i].m.pressure_error);
-      fmt::print("[{}/{}] {}: {} in {:.1f} s\n", done, total, c.name, what, rows[i].wall);
+      say("[{}/{}] {}: {} in {:.1f} s\n", done, total, c.name, what, rows[i].wall);
       std::fflush(stdout);
     }
   }
@@ -475,7 +486,7 @@ int run_sweep(const SweepOptions& opt) {
   write_table(dir / "sweep.csv", sw, rows);
   if (opt.write_expected && !sw.expected_errors.empty() && unfinished == 0) {
     write_expected(sw.expected_errors, rows);
-    fmt::print("wrote the committed errors: {}\n", sw.expected_errors.string());
+    say("wrote the committed errors: {}\n", sw.expected_errors.string());
   }
   if (g_stop || unfinished > 0) {
     fmt::print(stderr,
@@ -483,11 +494,11 @@ int run_sweep(const SweepOptions& opt) {
                unfinished, total);
     return kExitInterrupted;
   }
-  if (!opt.quiet) fmt::print("table: {}\n", (dir / "sweep.csv").string());
+  if (!opt.quiet) say("table: {}\n", (dir / "sweep.csv").string());
   if (opt.charts) {
     const fs::path script = chart_script();
     if (script.empty() || !fs::exists("/usr/bin/python3")) {
-      fmt::print("charts: skipped (needs /usr/bin/python3 with numpy and matplotlib and apps/sweep/sweep_charts.py)\n");
+      say("charts: skipped (needs /usr/bin/python3 with numpy and matplotlib and apps/sweep/sweep_charts.py)\n");
     } else {
       std::fflush(stdout);
       const std::string cmd = fmt::format("/usr/bin/python3 '{}' '{}'", script.string(), dir.string());
@@ -500,7 +511,7 @@ int run_sweep(const SweepOptions& opt) {
     fmt::print(stderr, "sweep check failed: {} of {} runs missed their expectation\n", failed_checks, total);
     return kExitCheckFailed;
   }
-  if (opt.check) fmt::print("sweep check passed: every run met its expectation\n");
+  if (opt.check) say("sweep check passed: every run met its expectation\n");
   return kExitOk;
 }
 

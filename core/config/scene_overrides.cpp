@@ -1,5 +1,7 @@
 #include "core/config/scene_overrides.hpp"
 
+#include <algorithm>
+
 #include <fmt/format.h>
 
 #include "core/config/errors.hpp"
@@ -23,20 +25,27 @@ std::vector<Step> parse_path(const std::string& path, const std::string& whole) 
     if (path[i] == '[') {
       const std::size_t close = path.find(']', i);
       if (close == std::string::npos) fail("missing ']'");
-      try {
-        steps.push_back({"", std::stol(path.substr(i + 1, close - i - 1))});
-      } catch (const std::exception&) {
-        fail("list index must be a whole number");
-      }
+      // Digits only: std::stol would read [0x1] as [0] and [-1] as an index.
+      const std::string digits = path.substr(i + 1, close - i - 1);
+      if (digits.empty() || digits.size() > 9 ||
+          !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
+        fail(fmt::format("list index [{}] must be a whole number 0, 1, 2, ...", digits));
+      steps.push_back({"", std::stol(digits)});
       i = close + 1;
-      if (i < path.size() && path[i] == '.') ++i;
+      if (i < path.size() && path[i] == '.') {
+        ++i;
+        if (i == path.size()) fail("empty key after the last '.'");
+      }
     } else {
       std::size_t end = path.find_first_of(".[", i);
       if (end == std::string::npos) end = path.size();
       if (end == i) fail("empty key");
       steps.push_back({path.substr(i, end - i), -1});
       i = end;
-      if (i < path.size() && path[i] == '.') ++i;
+      if (i < path.size() && path[i] == '.') {
+        ++i;
+        if (i == path.size()) fail("empty key after the last '.'");
+      }
     }
   }
   if (steps.empty()) fail("empty key path");

@@ -16,4 +16,8 @@ std::string closest_match(std::string_view word, const std::vector<std::string>&
 // "a, b, c"
 std::string join(const std::vector<std::string>& items, std::string_view sep = ", ");
 
+// `text` as one shell word: as it is when it holds only letters, digits and _ . / - + :,
+// else in single quotes (a ' inside as '\''), for commands a user copies from a message.
+std::string shell_quoted(std::string_view text);
+
 }  // namespace sph

@@ -285,6 +285,12 @@ struct Walker {
         }
         const std::string k = kv.first.as<std::string>();
         if (k == skip_key) continue;
+        if (k == "<<") {  // yaml-cpp reads a merge key as a plain key and merges nothing
+          issue(kv.first, here, path.empty() ? k : path + "." + k,
+                "YAML merge keys (<<: *anchor) are not supported: write the keys out (an anchor and alias of a "
+                "whole value, key: *anchor, works)");
+          continue;
+        }
         if (std::find(known.begin(), known.end(), k) == known.end()) {
           const std::string near = closest_match(k, known);
           const std::string kp = path.empty() ? k : path + "." + k;
@@ -376,8 +382,8 @@ YAML::Node validate_plugin(const YAML::Node& in, const std::string& slot, const 
 namespace {
 
 // `budget`: nodes left to visit; aliases can make a small file a tree of 2^n nodes.
-void find_duplicates(const YAML::Node& node, const std::string& path, const std::string& file, int depth,
-                     long& budget, std::vector<SceneIssue>& out) {
+void find_duplicates(const YAML::Node& node, const std::string& path, const std::string& file, int depth, long& budget,
+                     std::vector<SceneIssue>& out) {
   if (depth > 64 || --budget < 0) return;
   if (node.IsSequence()) {
     for (std::size_t i = 0; i < node.size(); ++i)

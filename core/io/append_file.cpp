@@ -47,11 +47,15 @@ void AppendFile::flush() {
     const ssize_t n = ::write(fd_, buffer_.data() + done, buffer_.size() - done);
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) {
-      // Cut a partly written row back off (disk full, file size limit): the file ends
-      // with its last whole flush; the rows stay buffered for a later flush or discard().
+      // Disk full or the file size limit: the rows written whole stay, a partly written
+      // one is cut back off; the rest stay buffered for a later flush or discard().
       const int err = n < 0 ? errno : ENOSPC;
-      if (done > 0 && ::ftruncate(fd_, static_cast<off_t>(written_)) == 0)
-        ::lseek(fd_, static_cast<off_t>(written_), SEEK_SET);
+      const std::size_t last_newline = done > 0 ? buffer_.rfind('\n', done - 1) : std::string::npos;
+      const std::size_t whole = last_newline == std::string::npos ? 0 : last_newline + 1;
+      if (whole < done && ::ftruncate(fd_, static_cast<off_t>(written_ + static_cast<long long>(whole))) == 0)
+        ::lseek(fd_, static_cast<off_t>(written_ + static_cast<long long>(whole)), SEEK_SET);
+      written_ += static_cast<long long>(whole);
+      buffer_.erase(0, whole);
       throw OutputError(fmt::format("cannot write {}: {}", path_.string(), std::strerror(err)));
     }
     done += static_cast<std::size_t>(n);

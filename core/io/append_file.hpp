@@ -23,7 +23,7 @@ class AppendFile {
   // file as the last whole flush left it.
   void flush();
   std::size_t buffered() const { return buffer_.size(); }
-  void discard() { buffer_.clear(); }  // rows that cannot be written (after flush threw)
+  void discard() { buffer_.clear(); }          // rows that cannot be written (after flush threw)
   long long size() const { return written_; }  // bytes on disk after the last flush
 
  private:

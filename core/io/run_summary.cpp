@@ -8,9 +8,32 @@ namespace sph::io {
 
 namespace {
 
+// The length of the valid UTF-8 sequence at s[i], 0 if it is not one.
+std::size_t utf8_length(const std::string& s, std::size_t i) {
+  const auto b = static_cast<unsigned char>(s[i]);
+  const std::size_t n = b >= 0xF0 && b <= 0xF4 ? 4 : (b >= 0xE0 ? 3 : (b >= 0xC2 && b <= 0xDF ? 2 : 0));
+  if (n == 0 || b > 0xF4 || i + n > s.size()) return 0;
+  for (std::size_t k = 1; k < n; ++k)
+    if ((static_cast<unsigned char>(s[i + k]) & 0xC0) != 0x80) return 0;
+  return n;
+}
+
+// A JSON string's contents: quotes, backslashes and control characters escaped, and a
+// byte that is not UTF-8 (a file name in another encoding) as U+FFFD.
 std::string esc(const std::string& s) {
   std::string o;
-  for (char c : s) {
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const char c = s[i];
+    if (static_cast<unsigned char>(c) >= 0x80) {
+      const std::size_t n = utf8_length(s, i);
+      if (n == 0) {
+        o += "\\ufffd";
+      } else {
+        o.append(s, i, n);
+        i += n - 1;
+      }
+      continue;
+    }
     switch (c) {
       case '"':
         o += "\\\"";

@@ -1,5 +1,7 @@
 #include "core/io/vtk_writer.hpp"
 
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <stdexcept>
 
@@ -23,7 +25,7 @@ void write_text_atomic(const std::filesystem::path& path, const std::string& tex
   PartialFile tmp(path.string() + ".tmp");
   {
     std::ofstream out(tmp.path(), std::ios::binary | std::ios::trunc);
-    if (!out) throw OutputError(fmt::format("cannot write {}", tmp.path()));
+    if (!out) throw OutputError(fmt::format("cannot write {}: {}", tmp.path(), std::strerror(errno)));
     out << text;
     out.flush();
     if (!out) throw OutputError(fmt::format("write to {} failed (disk full or file size limit)", tmp.path()));
@@ -71,7 +73,7 @@ void write_vtu(const std::filesystem::path& path, const Frame& frame) {
   PartialFile tmp(path.string() + ".tmp");
   {
     std::ofstream out(tmp.path(), std::ios::binary | std::ios::trunc);
-    if (!out) throw OutputError(fmt::format("cannot write {}", tmp.path()));
+    if (!out) throw OutputError(fmt::format("cannot write {}: {}", tmp.path(), std::strerror(errno)));
     out.write(xml.data(), static_cast<std::streamsize>(xml.size()));
     for (const auto& b : blocks) {
       out.write(reinterpret_cast<const char*>(&b.bytes), sizeof(b.bytes));

@@ -322,6 +322,13 @@ void read_measurements(const YAML::Node& res, const YAML::Node& raw, const std::
   for (std::size_t i = 0; i < size_of("surface_times"); ++i)
     m.surface_times.push_back(res["surface_times"][i].as<double>());
   std::sort(m.surface_times.begin(), m.surface_times.end());
+  // Each is written to surface/surface_T.csv, T to 4 decimals (core/sim/simulation.cpp).
+  for (std::size_t i = 1; i < m.surface_times.size(); ++i)
+    if (fmt::format("{:.4f}", m.surface_times[i]) == fmt::format("{:.4f}", m.surface_times[i - 1]))
+      issues.push_back(issue_at(label, raw["surface_times"], "measurements.surface_times",
+                                fmt::format("{} and {} s would write the same file surface/surface_{:.4f}.csv: give "
+                                            "times at least 0.0001 s apart",
+                                            m.surface_times[i - 1], m.surface_times[i], m.surface_times[i])));
 }
 
 // Plugins that need others (PluginEntry::needs): refused here so that `sph check` says
@@ -526,8 +533,8 @@ void check_geometry_in(Scene& s, const YAML::Node& raw, const std::string& label
     s.estimated_bytes = bytes;
     double limit = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
     std::string limit_name = "this machine's memory";
-    if (struct rlimit as {}; getrlimit(RLIMIT_AS, &as) == 0 && as.rlim_cur != RLIM_INFINITY &&
-                             static_cast<double>(as.rlim_cur) < limit) {
+    if (struct rlimit as{};
+        getrlimit(RLIMIT_AS, &as) == 0 && as.rlim_cur != RLIM_INFINITY && static_cast<double>(as.rlim_cur) < limit) {
       limit = static_cast<double>(as.rlim_cur);
       limit_name = "this process's address-space limit (ulimit -v)";
     }
@@ -536,6 +543,13 @@ void check_geometry_in(Scene& s, const YAML::Node& raw, const std::string& label
       limit_name = "SPH_MEMORY_LIMIT_MB";
     }
     const YAML::Node at_dx = raw["dx"].IsDefined() ? raw["dx"] : raw;
+    if (!std::isfinite(s.h) || !std::isfinite(bytes)) {
+      issues.push_back(issue_at(label, at_dx, "dx",
+                                fmt::format("dx = {} m makes h = h_over_dx dx = {} m, beyond what a number holds: "
+                                            "lower dx (it is a particle spacing, in m)",
+                                            s.dx, s.h)));
+      return;
+    }
     if (!(particles < 4.0e9)) {
       issues.push_back(issue_at(label, at_dx, "dx",
                                 fmt::format("dx = {} m makes about {:.3g} particles, more than the 4e9 particle ids "
@@ -618,10 +632,36 @@ void check_geometry_in(Scene& s, const YAML::Node& raw, const std::string& label
                       fmt_box(b), s.has_tank ? fmt_box(s.tank) : std::string("(no tank)"),
                       s.solids.empty() ? "" : " or within the surfaces of geometry.solids")));
     else if (carved > 0)
-      spdlog::info("{}:{}: {}: {} of its {} particles lie beyond the tank's wall surface{} and are carved away",
-                   label, at.IsDefined() && at.Mark().line >= 0 ? at.Mark().line + 1 : 0, path, carved, pts.size(),
+      spdlog::info("{}:{}: {}: {} of its {} particles lie beyond the tank's wall surface{} and are carved away", label,
+                   at.IsDefined() && at.Mark().line >= 0 ? at.Mark().line + 1 : 0, path, carved, pts.size(),
                    s.solids.empty() ? "" : " or within a solid's surface");
   }
+  // Two blocks whose lattices share points would stack particles on each other (a block
+  // given twice, or blocks that overlap or share a face).
+  for (std::size_t i = 0; i < s.fluid_blocks.size(); ++i)
+    for (std::size_t j = i + 1; j < s.fluid_blocks.size(); ++j) {
+      const FluidBlock &a = s.fluid_blocks[i], &b = s.fluid_blocks[j];
+      if (a.shape.kind != ShapeKind::box || b.shape.kind != ShapeKind::box) continue;
+      const double tol = 1e-9 * s.dx;
+      bool meet = true;
+      for (int d = 0; d < D; ++d)
+        meet = meet && std::max(a.box.min[d], b.box.min[d]) <= std::min(a.box.max[d], b.box.max[d]) + tol;
+      if (!meet) continue;
+      std::size_t shared = 0;
+      for (const Vec<D>& x : lattice_points<D>(a.box, s.dx, s.lattice)) {
+        bool in = true;
+        for (int d = 0; d < D; ++d)
+          in = in && x[d] >= b.box.min[d] - 0.5 * s.dx && x[d] <= b.box.max[d] + 0.5 * s.dx - tol;
+        shared += in ? 1 : 0;
+      }
+      if (shared == 0) continue;
+      const auto [path, at] = block_at(s, raw, j);
+      issues.push_back(issue_at(label, at, path,
+                                fmt::format("the block {} overlaps geometry.fluid_blocks[{}] {}: {} of their particles "
+                                            "would stand within half a dx of each other; make them meet half a dx "
+                                            "apart (each block's particles are the centres of its dx cells)",
+                                            fmt_box(b.box), i, fmt_box(a.box), shared)));
+    }
   for (std::size_t i = 0; i < s.solids.size(); ++i) {
     const Solid& so = s.solids[i];
     const std::string path = fmt::format("geometry.solids[{}]", i);
@@ -734,10 +774,11 @@ void warn_measurements_in(const Scene& s, const std::string& label) {
       return true;
     });
     if (!holds)
-      spdlog::warn("{}: measurements.forces '{}' (box [{:.6g}] to [{:.6g}]) holds no wall particle: F_{}_* would be 0 for the "
-                   "whole run; put the box around the wall rows it should measure",
-                   label, f.name, fmt::join(f.box.min.begin(), f.box.min.begin() + D, ", "),
-                   fmt::join(f.box.max.begin(), f.box.max.begin() + D, ", "), f.name);
+      spdlog::warn(
+          "{}: measurements.forces '{}' (box [{:.6g}] to [{:.6g}]) holds no wall particle: F_{}_* would be 0 for the "
+          "whole run; put the box around the wall rows it should measure",
+          label, f.name, fmt::join(f.box.min.begin(), f.box.min.begin() + D, ", "),
+          fmt::join(f.box.max.begin(), f.box.max.begin() + D, ", "), f.name);
   }
 }
 
@@ -880,8 +921,8 @@ bool read_shape(YAML::Node res, const YAML::Node& raw, const std::string& label,
       try {
         const std::string file = fs::absolute(dir / mo["series"].as<std::string>()).lexically_normal().string();
         YAML::Node resolved_motion = mo;
-        resolved_motion["series"] = file;  // absolute, as a particle file's
-        const sweep::CsvTable t = sweep::read_csv(file);
+        resolved_motion["series"] = file;                       // absolute, as a particle file's
+        const sweep::CsvTable t = sweep::read_csv(file, true);  // every cell a number
         m.series_t = t.column("t");
         m.series_value = t.column(column);
         bool ok = m.series_t.size() >= 2;
@@ -951,14 +992,23 @@ Scene build_scene(const YAML::Node& raw_in, const std::string& label, const std:
     s.resolved["plugins"] = abs;
   }
   std::vector<SceneIssue> issues;
-  s.name = res["name"] ? res["name"].as<std::string>() : std::filesystem::path(label).stem().string();
+  if (res["name"]) {
+    s.name = res["name"].as<std::string>();
+  } else {  // the file's name, as a safe folder name (other characters become _)
+    s.name = std::filesystem::path(label).stem().string();
+    for (char& c : s.name)
+      if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.')) c = '_';
+    if (s.name.empty() || s.name.front() == '.' || s.name.front() == '-') s.name = "scene_" + s.name;
+    if (s.name.size() > 200) s.name.resize(200);
+  }
   s.resolved["name"] = s.name;
   // The default output folder is results/NAME: one path component, nothing that climbs
   // out of results/ or that a shell, a CSV or a JSON reader would misread.
-  if (const bool safe = !s.name.empty() && s.name.size() <= 200 && s.name != "." && s.name != ".." &&
-                        s.name.front() != '-' && std::all_of(s.name.begin(), s.name.end(), [](char c) {
-                          return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
-                        });
+  if (const bool safe =
+          !s.name.empty() && s.name.size() <= 200 && s.name != "." && s.name != ".." && s.name.front() != '-' &&
+          std::all_of(
+              s.name.begin(), s.name.end(),
+              [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.'; });
       !safe)
     issues.push_back(issue_at(ctx.overridden.count("name") ? "--set name" : label,
                               raw["name"].IsDefined() ? raw["name"] : raw, "name",
@@ -1127,8 +1177,18 @@ Scene build_scene(const YAML::Node& raw_in, const std::string& label, const std:
   too_many(s.series_interval, "series_interval", 1e6, "rows of series.csv");
   if (s.write_frames) too_many(s.output_interval, "interval", 1e5, "frames");
   if (s.checkpoint_interval > 0) too_many(s.checkpoint_interval, "checkpoint_interval", 1e5, "checkpoints");
-  for (const auto& f : out["fields"]) s.output_fields.push_back(f.as<std::string>());
+  for (std::size_t k = 0; k < out["fields"].size(); ++k) {
+    const std::string f = out["fields"][k].as<std::string>();
+    if (std::find(s.output_fields.begin(), s.output_fields.end(), f) != s.output_fields.end())
+      issues.push_back(issue_at(label, raw["output"]["fields"][k], fmt::format("output.fields[{}]", k),
+                                fmt::format("'{}' is listed twice: a frame would get two arrays of that name", f)));
+    else
+      s.output_fields.push_back(f);
+  }
   s.output_directory = out["directory"] ? out["directory"].as<std::string>() : "results/" + s.name;
+  if (s.output_directory.empty() || s.output_directory.find('\0') != std::string::npos)
+    issues.push_back(issue_at(label, raw["output"]["directory"], "output.directory",
+                              "is empty: give a folder, or leave the key out for results/NAME"));
   read_measurements(res["measurements"], raw["measurements"], label, dim, s.measurements, issues);
   if (issues.empty()) {
     if (dim == 2)
@@ -1157,7 +1217,51 @@ Scene build_scene(const YAML::Node& raw_in, const std::string& label, const std:
     else
       s.measurements.forces.push_back(ForceRegion{name, Box{}, static_cast<int>(k)});
   }
+  // series.csv's columns as the run writes them (core/sim/simulation.cpp): names that are
+  // distinct may still make one column twice (a probe a_x and a floating body p_a: p_a_x).
+  if (issues.empty()) {
+    std::map<std::string, std::string> columns;  // column -> what makes it
+    for (const char* c : {"t", "dt", "step", "kinetic_energy", "potential_energy", "thermal_energy", "total_energy",
+                          "max_speed", "front", "front_joined", "column_height", "mean_pressure_fluid",
+                          "mean_pressure_all", "max_density_deviation", "mach", "particles_out", "dt_criterion"})
+      columns[c] = "a built-in column";
+    auto add = [&](const std::string& column, const std::string& from, const std::string& path) {
+      const auto [it, fresh] = columns.emplace(column, from);
+      if (!fresh)
+        issues.push_back(SceneIssue{label, 0, 0, path,
+                                    fmt::format("series.csv would get the column '{}' twice: from {} and from {}; "
+                                                "rename one",
+                                                column, it->second, from)});
+    };
+    const MeasurementSpec& ms = s.measurements;
+    for (std::size_t k = 0; k < ms.probes.size(); ++k)
+      add("p_" + ms.probes[k].name, fmt::format("probe '{}'", ms.probes[k].name),
+          fmt::format("measurements.probes[{}].name", k));
+    for (std::size_t k = 0; k < ms.gauges.size(); ++k)
+      add("h_" + ms.gauges[k].name, fmt::format("gauge '{}'", ms.gauges[k].name),
+          fmt::format("measurements.gauges[{}].name", k));
+    for (const ForceRegion& f : ms.forces)
+      for (const char* axis : {"x", dim == 3 ? "y" : "", "z"})
+        if (*axis) add(fmt::format("F_{}_{}", f.name, axis), fmt::format("force '{}'", f.name), "measurements.forces");
+    for (std::size_t k = 0; k < s.solids.size(); ++k) {
+      if (!s.solids[k].floating.on) continue;
+      const std::string n = s.solids[k].name.empty() ? fmt::format("solid{}", k) : s.solids[k].name;
+      for (const char* part : {"x", dim == 3 ? "y" : "angle", "z"})
+        add(fmt::format("{}_{}", n, part), fmt::format("floating body '{}'", n),
+            fmt::format("geometry.solids[{}].name", k));
+    }
+  }
   check_combinations(res, raw, label, *reg, ctx.overridden, issues);
+  // An issue under a key that --set gave is located at that override, not in the file.
+  for (SceneIssue& i : issues) {
+    if (i.file != label) continue;
+    for (const std::string& k : ctx.overridden)
+      if (i.path == k || i.path.rfind(k + ".", 0) == 0 || i.path.rfind(k + "[", 0) == 0) {
+        i.file = "--set " + k;
+        i.line = i.column = 0;
+        break;
+      }
+  }
   if (!issues.empty()) throw SceneError(std::move(issues));
   // Keys in schema order, whichever were filled in after validation.
   YAML::Node ordered(YAML::NodeType::Map);
@@ -1199,6 +1303,17 @@ std::string Scene::resolved_text() const {
 namespace {
 
 std::string read_scene_file(const std::filesystem::path& file) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec))
+    throw SceneError({SceneIssue{file.string(), 0, 0, "", "is a directory, not a scene file"}});
+  // A scene is a page of text; megabytes of it are a wrong file or a generated list no
+  // run could use (and would take the parser minutes and gigabytes).
+  constexpr std::uintmax_t kMaxBytes = 1 << 20;
+  if (const std::uintmax_t size = std::filesystem::file_size(file, ec); !ec && size > kMaxBytes)
+    throw SceneError({SceneIssue{file.string(), 0, 0, "",
+                                 fmt::format("is {} bytes, more than a scene's limit of {} (1 MiB): is it the right "
+                                             "file? Long lists (points, times) belong in files a key names",
+                                             size, kMaxBytes)}});
   std::ifstream in(file);
   if (!in)
     throw SceneError(
@@ -1242,9 +1357,9 @@ std::shared_ptr<const Registry> load_scene_registry(const std::filesystem::path&
 namespace {
 
 template <int D>
-void for_lattice(const Box& box, const std::array<double, 3>& step, const std::array<double, 3>& anchor,
-                 double offset, const std::array<double, 3>& lo_ext, const std::array<double, 3>& hi_ext,
-                 VecArray<D>& out, const auto& keep) {
+void for_lattice(const Box& box, const std::array<double, 3>& step, const std::array<double, 3>& anchor, double offset,
+                 const std::array<double, 3>& lo_ext, const std::array<double, 3>& hi_ext, VecArray<D>& out,
+                 const auto& keep) {
   std::array<long, 3> k0{0, 0, 0}, k1{0, 0, 0};
   for (int d = 0; d < D; ++d) {
     const double tol = 1e-9 * step[d];

@@ -29,6 +29,7 @@
 #include <spdlog/spdlog.h>
 
 #include "core/config/errors.hpp"
+#include "core/config/text_match.hpp"
 #include "core/io/append_file.hpp"
 #include "core/io/checkpoint.hpp"
 #include "core/io/partial_file.hpp"
@@ -121,7 +122,7 @@ std::shared_ptr<spdlog::logger> make_logger(const std::filesystem::path& log_fil
   return logger;
 }
 
-// SIGINT / SIGTERM: the run finishes its step, writes a checkpoint and stops (exit 5).
+// SIGINT / SIGTERM / SIGHUP: the run finishes its step, writes a checkpoint and stops (exit 5).
 // Before the run loop (setup: nothing computed yet) a signal ends the process at once,
 // and so does a second signal at any time: exit 128 + signal (130 for SIGINT), the
 // temporary file being written removed, so no partial file is left.
@@ -149,7 +150,7 @@ void on_stop_signal(int sig) {
 // the run ends as with a full disk (exit 4, the last good output kept).
 struct StopSignals {
   struct sigaction old_int {
-  }, old_term{}, old_xfsz{};
+  }, old_term{}, old_hup{}, old_xfsz{};
   StopSignals() {
     g_stop_signal = 0;
     g_in_loop = 0;
@@ -158,6 +159,7 @@ struct StopSignals {
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, &old_int);
     sigaction(SIGTERM, &sa, &old_term);
+    sigaction(SIGHUP, &sa, &old_hup);  // the terminal closed: as SIGTERM
     struct sigaction ignore {};
     ignore.sa_handler = SIG_IGN;
     sigemptyset(&ignore.sa_mask);
@@ -167,6 +169,7 @@ struct StopSignals {
     g_in_loop = 0;
     sigaction(SIGINT, &old_int, nullptr);
     sigaction(SIGTERM, &old_term, nullptr);
+    sigaction(SIGHUP, &old_hup, nullptr);
     sigaction(SIGXFSZ, &old_xfsz, nullptr);
   }
 };
@@ -251,14 +254,14 @@ std::string memory_report(const Scene& scene) {
     if (line.rfind("MemAvailable:", 0) == 0) available = std::atof(line.c_str() + 13) * 1024.0;
   const double total = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
   std::string limit = "none";
-  if (struct rlimit as {}; getrlimit(RLIMIT_AS, &as) == 0 && as.rlim_cur != RLIM_INFINITY)
+  if (struct rlimit as{}; getrlimit(RLIMIT_AS, &as) == 0 && as.rlim_cur != RLIM_INFINITY)
     limit = fmt::format("{:.3g} GiB", gib(static_cast<double>(as.rlim_cur)));
   return fmt::format(
       "out of memory: an allocation failed. The scene needs about {:.3g} GiB ({:.3g} particles, the scene check's "
       "estimate); this process held up to {:.3g} GiB; the machine has {:.3g} GiB available of {:.3g} GiB, and the "
       "address-space limit (ulimit -v) is {}. Raise dx (memory goes as dx^-{}), or run where more memory is free",
-      gib(scene.estimated_bytes), scene.estimated_particles, gib(rss), available < 0 ? 0.0 : gib(available),
-      gib(total), limit, scene.dimension);
+      gib(scene.estimated_bytes), scene.estimated_particles, gib(rss), available < 0 ? 0.0 : gib(available), gib(total),
+      limit, scene.dimension);
 }
 
 // An output folder is one run's at a time: an exclusive flock on DIR/.sph.lock, held
@@ -275,7 +278,9 @@ class FolderLock {
     release();
     const fs::path file = dir / ".sph.lock";
     fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_ < 0) return fmt::format("cannot open the lock file {}: {}", file.string(), std::strerror(errno));
+    if (fd_ < 0)
+      return fmt::format("the output folder {} is not writable: cannot create its lock file {}: {}", dir.string(),
+                         file.string(), std::strerror(errno));
     if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
       char buf[32] = {};
       const ssize_t n = ::pread(fd_, buf, sizeof buf - 1, 0);
@@ -610,11 +615,11 @@ int run_dimension(const Scene& scene, const fs::path& dir, const RunOptions& opt
           checkpoint_due = false;
           waited = 0;
           if (g_stop_signal) {
-            const char* name = g_stop_signal == SIGINT ? "SIGINT" : "SIGTERM";
+            const char* name = g_stop_signal == SIGINT ? "SIGINT" : (g_stop_signal == SIGHUP ? "SIGHUP" : "SIGTERM");
             spdlog::warn(
                 "{}: stopped at t = {:.6f} s (step {}) after writing a checkpoint; go on with: sph run "
                 "--resume {}",
-                name, s.t, s.step, dir.string());
+                name, s.t, s.step, shell_quoted(dir.string()));
             finish("interrupted", kExitInterrupted, fmt::format("stopped by {}; resume with sph run --resume", name));
             return kExitInterrupted;
           }
@@ -708,6 +713,12 @@ int run_in(const Scene& scene, const RunOptions& options) {
     spdlog::error("{}", memory_report(scene));
     return kExitRuntimeFailure;
   }
+  if (!options.resume && !(built->last_dt() >= 1e-12))  // the health check's floor (dt_collapse)
+    throw SceneError({SceneIssue{
+        scene.file, 0, 0, "fluid",
+        fmt::format("the first time step would be {:.3g} s ({}), below the 1e-12 s a run can take: c0 = {:.4g} m/s "
+                    "and h = {:.4g} m; give a c0 (or c0_coefficient) of the flow's speed scale times 10 to 40",
+                    built->last_dt(), built->last_dt_criterion(), scene.c0, scene.h)}});
   if (!options.resume && scene.series_interval < built->last_dt())
     throw SceneError({SceneIssue{
         scene.file, 0, 0, "output.series_interval",
@@ -729,7 +740,11 @@ int run_in(const Scene& scene, const RunOptions& options) {
   if (fs::is_directory(dir, ec) && !lock_or_refuse()) return kExitIoError;
   // Results of an earlier run in the same folder are kept, not overwritten or mixed
   // with this run's frames: that folder is renamed with the time it was moved aside.
-  if (!options.resume && fs::exists(dir / "summary.json", ec)) {
+  // So are a killed or stopped run's files (no summary.json yet): a new run would mix its
+  // frames and checkpoints with theirs (`--resume` goes on with them instead).
+  const bool earlier = fs::exists(dir / "summary.json", ec) || fs::exists(dir / "scene.resolved.yaml", ec) ||
+                       fs::exists(dir / "checkpoints", ec) || fs::exists(dir / "series.csv", ec);
+  if (!options.resume && earlier) {
     const auto now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
     fs::path aside;
     for (int k = 0;; ++k) {
@@ -767,7 +782,13 @@ int run_in(const Scene& scene, const RunOptions& options) {
     }
   }
   fs::remove(dir / ".write_test", ec);
-  auto logger = make_logger(dir / "run.log", options.resume);
+  std::shared_ptr<spdlog::logger> logger;
+  try {
+    logger = make_logger(dir / "run.log", options.resume);
+  } catch (const spdlog::spdlog_ex& e) {
+    spdlog::error("cannot write the log {}: {}", (dir / "run.log").string(), e.what());
+    return kExitIoError;
+  }
   auto previous = spdlog::default_logger();
   spdlog::set_default_logger(logger);
   int code = kExitIoError;

@@ -16,21 +16,29 @@ const std::vector<double>& CsvTable::column(const std::string& name) const {
   throw std::runtime_error(fmt::format("{} has no column '{}'; columns: {}", file, name, fmt::join(columns, ", ")));
 }
 
-CsvTable read_csv(const std::filesystem::path& file) {
+CsvTable read_csv(const std::filesystem::path& file, bool strict) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec))
+    throw std::runtime_error(fmt::format("{} is a directory, not a CSV file", file.string()));
   std::ifstream in(file);
   if (!in) throw std::runtime_error(fmt::format("cannot read {}", file.string()));
   CsvTable t;
   t.file = file.string();
   std::string line;
-  auto split = [](const std::string& s) {
+  auto split = [](const std::string& s) {  // cells without the spaces around them
     std::vector<std::string> out;
     std::stringstream ss(s);
     std::string cell;
-    while (std::getline(ss, cell, ',')) out.push_back(cell);
+    while (std::getline(ss, cell, ',')) {
+      const std::size_t a = cell.find_first_not_of(" \t"), b = cell.find_last_not_of(" \t");
+      out.push_back(a == std::string::npos ? std::string() : cell.substr(a, b - a + 1));
+    }
     if (!s.empty() && s.back() == ',') out.emplace_back();
     return out;
   };
+  long line_no = 0;
   while (std::getline(in, line)) {
+    ++line_no;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty() || line[0] == '#') continue;
     if (t.columns.empty()) {
@@ -44,6 +52,10 @@ CsvTable read_csv(const std::filesystem::path& file) {
       if (k < cells.size() && !cells[k].empty()) {
         char* end = nullptr;
         v = std::strtod(cells[k].c_str(), &end);
+        // strict: the whole cell a decimal number (strtod also reads "0.1abc" as 0.1 and "0x1" as 1)
+        if (strict && (end == cells[k].c_str() || *end != '\0' || cells[k].find_first_of("xXpP") != std::string::npos))
+          throw std::runtime_error(fmt::format("{}:{}: '{}' in column '{}' is not a number", file.string(), line_no,
+                                               cells[k], t.columns[k]));
         if (end == cells[k].c_str()) v = RunMetrics::kNaN;
       }
       t.data[k].push_back(v);

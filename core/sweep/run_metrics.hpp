@@ -19,7 +19,8 @@ struct CsvTable {
   const std::vector<double>& column(const std::string& name) const;
   std::string file;
 };
-CsvTable read_csv(const std::filesystem::path& file);
+// strict: every cell must be a decimal number (a motion series; series.csv may hold nan).
+CsvTable read_csv(const std::filesystem::path& file, bool strict = false);
 
 struct RunMetrics {
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();

@@ -1,6 +1,7 @@
 #include "core/sweep/sweep_file.hpp"
 
 #include <algorithm>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <set>
@@ -221,7 +222,14 @@ SweepFile load_sweep_text(const std::string& text, const fs::path& file, const R
 
   SweepFile sw;
   sw.file = file;
-  sw.name = rd.string(root["name"], "name", file.stem().string());
+  sw.name = rd.string(root["name"], "name", sanitize(file.stem().string()));
+  // The sweep's folder is results/sweeps/NAME: one path component.
+  if (sw.name.empty() || sw.name.size() > 200 || sw.name == "." || sw.name == ".." || sw.name.front() == '-' ||
+      sanitize(sw.name) != sw.name || sw.name.find_first_of("=+") != std::string::npos)
+    rd.fail(root["name"] ? root["name"] : root, "name",
+            fmt::format("'{}' cannot name the sweep's folder (results/sweeps/NAME): use 1 to 200 letters, digits, "
+                        "'_', '-' and '.' (not '.' or '..', not starting with '-')",
+                        sw.name));
   const fs::path base = root["base"] ? path_of(root["base"], "base") : fs::path{};
   const std::vector<std::string> common = rd.strings(root["set"], "set");
   const std::optional<Expect> expect_all = rd.expect(root["expect"], "expect");
@@ -330,8 +338,8 @@ SweepFile load_sweep_text(const std::string& text, const fs::path& file, const R
       }
     }
     if (const YAML::Node axes = g["axes"]; axes) {  // full factorial, the first axis outermost
-      if (!axes.IsMap()) {
-        rd.fail(axes, pre + "axes", "expected a mapping KEY: [values]");
+      if (!axes.IsMap() || axes.size() == 0) {
+        rd.fail(axes, pre + "axes", "expected a non-empty mapping KEY: [values]");
       } else {
         for (const auto& kv : axes) {
           const std::string key = kv.first.Scalar();
@@ -480,6 +488,33 @@ SweepFile load_sweep_text(const std::string& text, const fs::path& file, const R
   if (root["expected_errors"]) {  // may not exist yet: --write-expected makes it
     const std::string s = rd.string(root["expected_errors"], "expected_errors");
     sw.expected_errors = (fs::path(s).is_absolute() ? fs::path(s) : dir / s).lexically_normal();
+    // Read now, not after the runs: a cell that is not a number is said before hours of runs.
+    std::error_code ec;
+    if (std::ifstream in(sw.expected_errors); in && fs::is_regular_file(sw.expected_errors, ec)) {
+      std::string line;
+      int n = 0;
+      bool header = true;
+      while (std::getline(in, line)) {
+        ++n;
+        if (line.empty() || line[0] == '#') continue;
+        if (header) {
+          header = false;
+          continue;
+        }
+        std::stringstream cells(line);
+        std::string cell;
+        std::getline(cells, cell, ',');  // the run's name
+        for (int k = 0; k < 2 && std::getline(cells, cell, ','); ++k) {
+          char* end = nullptr;
+          if (!cell.empty()) std::strtod(cell.c_str(), &end);
+          if (!cell.empty() && (end == cell.c_str() || *end != '\0' || cell.find_first_of("xXpP") != std::string::npos))
+            throw SceneError({{sw.expected_errors.string(), n, 0, "",
+                               fmt::format("'{}' is not a number (columns: name,front_error_pct,pressure_error_pct; "
+                                           "empty for none)",
+                                           cell)}});
+        }
+      }
+    }
   }
   if (const YAML::Node t = root["tolerance"]; t && rd.is_map(t, "tolerance")) {
     rd.only(t, "tolerance", {"relative", "absolute"});
