@@ -1391,6 +1391,9 @@ def main():
     p.add_argument("--reuse", action="store_true", help="keep completed runs of the same scene and overrides")
     p.add_argument("--section", choices=["gate", "spheric"],
                    help="run only the runs of one section and rewrite only it in docs/validation.md")
+    p.add_argument("--keep-section", choices=["spheric"],
+                   help="run every run but that section's own (SPHERIC: 75 min of 3D runs), and keep its text and its "
+                        "rows of the runs table from docs/validation.md as they are")
     args = p.parse_args()
     args.results = os.path.abspath(args.results)
     if not os.path.isdir(args.reference):
@@ -1409,8 +1412,20 @@ def main():
         replace_section(os.path.join(args.docs, "validation.md"), heading, md, "## The thesis' box case")
         print(f"validate: rewrote the {args.section} section of {os.path.join(args.docs, 'validation.md')}")
         return
+    kept, kept_rows = [], {}
+    if args.keep_section:  # that section's text and table rows as docs/validation.md has them
+        with open(os.path.join(args.docs, "validation.md")) as f:
+            old = f.read().split("\n")
+        i = old.index(SPHERIC_HEADING)
+        j = next(k for k in range(i + 1, len(old)) if old[k].startswith("## "))
+        kept = old[i:j]
+        for line in old:
+            for run in cases.RUNS:
+                if run.name.startswith("spheric_test2") and line.startswith(f"| {run.name} |"):
+                    kept_rows[run.name] = line
     for run in cases.RUNS:
-        run_case(run, args)
+        if run.name not in kept_rows:
+            run_case(run, args)
     head = [
         "# Validation",
         "",
@@ -1438,11 +1453,17 @@ def main():
     th = thesis_tables(args, md)
     lob = lobovsky(args, md)
     gate(args, md)
-    spheric(args, md)
+    if kept:
+        md += kept
+    else:
+        spheric(args, md)
     box(args, md)
     order, res_worst, res_n = resolution(args, md)
     runs = ["| run | what | fluid particles | steps | wall time (s) | status |", "|---|---|---|---|---|---|"]
     for run in cases.RUNS:
+        if run.name in kept_rows:
+            runs.append(kept_rows[run.name])
+            continue
         sm = summary(args, run.name)
         runs.append(f"| {run.name} | {run.about} | {sm['fluid_particles']} | {sm['steps']} | "
                     f"{sm['wall_seconds']:.0f} | {sm['status']} |")
@@ -1469,7 +1490,8 @@ def main():
         "SPHERIC test 2's targets (the 3D case) are in its section, with the same column.",
         "",
     ]
-    total = sum(summary(args, run.name)["wall_seconds"] for run in cases.RUNS)
+    total = sum(float(kept_rows[run.name].split("|")[5]) if run.name in kept_rows
+                else summary(args, run.name)["wall_seconds"] for run in cases.RUNS)
     md += ["## The runs", "", f"On {os.cpu_count()} cores; the runs take {total:.0f} s in all (their wall times, "
            "below; a rerun with --reuse repeats only the runs whose scene or overrides changed).", ""] + runs + [""]
     with open(os.path.join(args.docs, "validation.md"), "w") as f:

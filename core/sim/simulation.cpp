@@ -719,12 +719,14 @@ int run_in(const Scene& scene, const RunOptions& options) {
         fmt::format("the first time step would be {:.3g} s ({}), below the 1e-12 s a run can take: c0 = {:.4g} m/s "
                     "and h = {:.4g} m; give a c0 (or c0_coefficient) of the flow's speed scale times 10 to 40",
                     built->last_dt(), built->last_dt_criterion(), scene.c0, scene.h)}});
+  // An interval below the first dt gives a row every step while dt stays above it: what an
+  // impact pressure wants (configs/spheric_test2.yaml samples at 1e-4 s against a first dt
+  // of 1.13e-4 s), so said, not refused; the 10^6 rows the check allows bound the file.
   if (!options.resume && scene.series_interval < built->last_dt())
-    throw SceneError({SceneIssue{
-        scene.file, 0, 0, "output.series_interval",
-        fmt::format("{} s is shorter than the first time step, {:.4g} s ({}): series.csv gets at most one row a step; "
-                    "give at least {:.4g} s",
-                    scene.series_interval, built->last_dt(), built->last_dt_criterion(), built->last_dt())}});
+    spdlog::warn(
+        "output.series_interval {} s is shorter than the first time step, {:.4g} s ({}): series.csv gets a row every "
+        "step while dt stays above the interval",
+        scene.series_interval, built->last_dt(), built->last_dt_criterion());
 
   std::error_code ec;
   FolderLock lock;
@@ -777,7 +779,7 @@ int run_in(const Scene& scene, const RunOptions& options) {
   {
     std::ofstream probe(dir / ".write_test");
     if (!probe) {
-      spdlog::error("the output folder {} is not writable", dir.string());
+      spdlog::error("the output folder {} is not writable: {}", dir.string(), std::strerror(errno));
       return kExitIoError;
     }
   }
