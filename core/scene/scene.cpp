@@ -1356,6 +1356,31 @@ std::shared_ptr<const Registry> load_scene_registry(const std::filesystem::path&
 
 namespace {
 
+// Lattice points anchor + (k + offset) dx within box (extended by lo_ext, hi_ext) that
+// `keep` accepts. One spacing for every axis: the fluid's lattices and a tank whose walls
+// fit it (the arithmetic, and so the bits, of every such scene as before stretching).
+template <int D>
+void for_lattice(const Box& box, double dx, const std::array<double, 3>& anchor, double offset,
+                 const std::array<double, 3>& lo_ext, const std::array<double, 3>& hi_ext, VecArray<D>& out,
+                 const auto& keep) {
+  const double tol = 1e-9 * dx;
+  std::array<long, 3> k0{0, 0, 0}, k1{0, 0, 0};
+  for (int d = 0; d < D; ++d) {
+    k0[d] = static_cast<long>(std::ceil((box.min[d] - lo_ext[d] - anchor[d] - offset * dx - tol) / dx));
+    k1[d] = static_cast<long>(std::floor((box.max[d] + hi_ext[d] - anchor[d] - offset * dx + tol) / dx));
+  }
+  std::array<long, 3> k{k0[0], D > 1 ? k0[1] : 0, D > 2 ? k0[2] : 0};
+  const long kz1 = D > 2 ? k1[2] : 0, ky1 = D > 1 ? k1[1] : 0;
+  for (k[2] = D > 2 ? k0[2] : 0; k[2] <= kz1; ++k[2])
+    for (k[1] = D > 1 ? k0[1] : 0; k[1] <= ky1; ++k[1])
+      for (k[0] = k0[0]; k[0] <= k1[0]; ++k[0]) {
+        Vec<D> p;
+        for (int d = 0; d < D; ++d) p[d] = anchor[d] + (static_cast<double>(k[d]) + offset) * dx;
+        if (keep(p)) out.push_back(p);
+      }
+}
+
+// The same with a spacing per axis (a tank whose side walls' columns are stretched to fit).
 template <int D>
 void for_lattice(const Box& box, const std::array<double, 3>& step, const std::array<double, 3>& anchor, double offset,
                  const std::array<double, 3>& lo_ext, const std::array<double, 3>& hi_ext, VecArray<D>& out,
@@ -1382,10 +1407,10 @@ void for_lattice(const Box& box, const std::array<double, 3>& step, const std::a
 template <int D>
 VecArray<D> lattice_points(const Box& box, double dx, const std::string& lattice) {
   VecArray<D> out;
-  const std::array<double, 3> zero{0, 0, 0}, step{dx, dx, dx};
+  const std::array<double, 3> zero{0, 0, 0};
   auto all = [](const Vec<D>&) { return true; };
-  for_lattice<D>(box, step, box.min, 0.0, zero, zero, out, all);
-  if (lattice == "bcc") for_lattice<D>(box, step, box.min, 0.5, zero, zero, out, all);
+  for_lattice<D>(box, dx, box.min, 0.0, zero, zero, out, all);
+  if (lattice == "bcc") for_lattice<D>(box, dx, box.min, 0.5, zero, zero, out, all);
   return out;
 }
 
@@ -1420,8 +1445,13 @@ VecArray<D> tank_wall_points(const Box& tank_in, int layers, double dx, const st
     return false;
   };
   VecArray<D> out;
-  for_lattice<D>(tank, step, tank.min, 0.0, lo, hi, out, wall);
-  if (bcc) for_lattice<D>(tank, step, tank.min, 0.5, lo, hi, out, wall);
+  if (step == std::array<double, 3>{dx, dx, dx}) {
+    for_lattice<D>(tank, dx, tank.min, 0.0, lo, hi, out, wall);
+    if (bcc) for_lattice<D>(tank, dx, tank.min, 0.5, lo, hi, out, wall);
+  } else {
+    for_lattice<D>(tank, step, tank.min, 0.0, lo, hi, out, wall);
+    if (bcc) for_lattice<D>(tank, step, tank.min, 0.5, lo, hi, out, wall);
+  }
   return out;
 }
 
