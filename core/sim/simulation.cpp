@@ -705,7 +705,7 @@ int run_in(const Scene& scene, const RunOptions& options) {
   const fs::path dir = options.output_dir.empty() ? fs::path(scene.output_directory) : options.output_dir;
   StopSignals signals;  // a signal during setup ends the process at once: nothing is computed yet
   // The particles first, before any folder is made: a scene the run cannot start (too
-  // little memory, an interval below the first dt) leaves nothing behind.
+  // little memory, a first dt below what a run can take) leaves nothing behind.
   std::unique_ptr<Simulation<D>> built;
   try {
     built = std::make_unique<Simulation<D>>(scene);
