@@ -1381,6 +1381,9 @@ void for_lattice(const Box& box, double dx, const std::array<double, 3>& anchor,
 }
 
 // The same with a spacing per axis (a tank whose side walls' columns are stretched to fit).
+// Kept apart from the one-spacing loop on purpose: one template for both (a spacing per
+// axis read through a lambda) lets GCC contract the multiply-add differently, moving wall
+// positions by 1 ulp and the bits of every scene (measured on SPHERIC test 2 and the box).
 template <int D>
 void for_lattice(const Box& box, const std::array<double, 3>& step, const std::array<double, 3>& anchor, double offset,
                  const std::array<double, 3>& lo_ext, const std::array<double, 3>& hi_ext, VecArray<D>& out,
